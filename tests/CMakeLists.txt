@@ -1,0 +1,17 @@
+# One test program per layer; every *_test.cpp under the layer's folder joins it.
+file(GLOB FLOATARM_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
+add_executable(floatarm_core_tests ${FLOATARM_CORE_TESTS})
+target_link_libraries(floatarm_core_tests PRIVATE floatarm_core GTest::gtest_main)
+target_include_directories(floatarm_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+gtest_discover_tests(floatarm_core_tests DISCOVERY_TIMEOUT 60)
+
+if(FLOATARM_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+  file(GLOB FLOATARM_MUJOCO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/*_test.cpp)
+  if(FLOATARM_MUJOCO_TESTS)
+    add_executable(floatarm_mujoco_tests ${FLOATARM_MUJOCO_TESTS})
+    target_link_libraries(floatarm_mujoco_tests PRIVATE floatarm_core mujoco::mujoco GTest::gtest_main)
+    target_include_directories(floatarm_mujoco_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    gtest_discover_tests(floatarm_mujoco_tests DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
