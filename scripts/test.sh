@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The test command (README): installs what the project needs, builds with
+# warnings as errors, runs every test, then rebuilds under AddressSanitizer and
+# UndefinedBehaviorSanitizer and runs every test again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+jobs=$(nproc 2>/dev/null || echo 2)
+started=$(date +%s)
+
+bash scripts/install-deps.sh
+
+echo "== release build (-Werror)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFLOATARM_WERROR=ON > /dev/null
+cmake --build build -j"$jobs"
+echo "== release tests"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== sanitizer build (address,undefined)"
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOATARM_WERROR=ON \
+  -DFLOATARM_SANITIZE=address,undefined -DFLOATARM_BUILD_BENCH=OFF > /dev/null
+cmake --build build-sanitize -j"$jobs"
+echo "== sanitizer tests"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+
+echo "== all tests passed in $(( $(date +%s) - started )) s"
