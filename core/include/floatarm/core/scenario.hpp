@@ -1,0 +1,89 @@
+#pragma once
+// One scenario of the paper's motion-control method as plain data: the system,
+// where it starts, where the end-effector must go, and every setting of the
+// updating algorithm (§4–10). Every field has a default: the defaults are the
+// paper's set-up as read in the notes (docs/scenario.md lists them with units).
+
+#include <string>
+
+#include "floatarm/core/inverse_kinematics.hpp"
+#include "floatarm/core/integrator.hpp"
+#include "floatarm/core/joint_servo.hpp"
+#include "floatarm/core/model_spec.hpp"
+#include "floatarm/core/paper_system.hpp"
+#include "floatarm/core/update_schedule.hpp"
+
+namespace floatarm::core {
+
+struct ControllerSpec {
+  double omega_n = 10.0;       // rad/s, joint error natural frequency (eqs 34–36); notes §6
+  double zeta = 1.0;           // damping ratio, 1 = critical (eq 37)
+  double ki_per_unit = 0.0;    // 1/s³, integral gain per unit inertia; 0 = PD (the paper's)
+  UpdateOffsetMode update_offset = UpdateOffsetMode::LastTorque;  // τ_update of §6
+};
+
+struct TrajectoryLimits {
+  // Velocity time scaling (§5): a movement is stretched until no joint's planned
+  // peak speed exceeds this (rad/s or m/s; infinity = off).
+  double max_joint_velocity = kInfinity;
+  // The paper's "minimum velocity so that the movement is completed in a specified
+  // time": an upper bound on the stretched movement time, s (infinity = none).
+  double max_movement_time_s = kInfinity;
+};
+
+enum class EocMode { Off, Always, PaperRule };
+enum class EocApplication { EverySolve, MovementStart };
+
+// Endpoint overcompensation (§8.3, §10): the IK target becomes p_d + g (p_d − p_ee).
+struct EocSpec {
+  EocMode mode = EocMode::PaperRule;
+  double gain = 1.0;                  // g, (0, 1]
+  double threshold_fraction = 0.25;   // PaperRule: on when error after movement 1 > this × arm length
+  EocApplication apply_at = EocApplication::EverySolve;
+};
+
+// Endpoint servoing (§8.3, §10): further, shorter movements until the tolerance.
+struct ServoingSpec {
+  double movement_time_s = 6.0;   // each servo movement, s
+  double tolerance_m = 0.01;      // 1.0 cm in the tables
+  int max_servos = 5;
+  bool own_schedule = false;      // false: servos use the scenario's schedule
+  UpdateSchedule schedule = HeuristicUpdates{};  // used when own_schedule
+};
+
+struct RecordSpec {
+  bool trajectory = false;        // keep the sampled trajectory
+  double sample_period_s = 0.1;   // rounded to a whole number of control periods
+};
+
+struct ScenarioSpec {
+  ModelSpec model = paper_model_spec();
+  VecX q0;                       // nq; empty = default_initial_configuration(model)
+  VecX v0;                       // nv; empty = at rest
+  Vec3 target_m = Vec3(0.0, 1.0, 0.0);  // desired end-effector position, inertial frame
+  double movement_time_s = 30.0;        // first movement, s
+  ServoingSpec servoing;
+  ControllerSpec controller;
+  TrajectoryLimits trajectory;
+  UpdateSchedule schedule = HeuristicUpdates{};
+  // R_M the heuristic is told (the paper: dynamic parameters "need not be known"
+  // exactly). 0 = the model's true mass ratio; otherwise > 0.
+  double mass_ratio_estimate = 0.0;
+  EocSpec eoc;
+  IkOptions ik;
+  double control_period_s = 0.01;       // joint servo rate 100 Hz; torques held per period
+  IntegratorOptions integrator;
+  RecordSpec record;
+};
+
+// The paper's default start (notes) for the paper's two-link planar arm; the
+// neutral configuration for any other model.
+VecX default_initial_configuration(const RobotModel& model);
+
+// Throws SpecError naming the invalid field (`controller.omega_n: must be > 0`).
+void validate_scenario(const ScenarioSpec& spec);
+
+std::string to_string(EocMode mode);
+std::string to_string(EocApplication application);
+
+}  // namespace floatarm::core
