@@ -5,6 +5,7 @@
 #include <string>
 
 #include "planar_algebra.hpp"
+#include "small_cholesky.hpp"
 #include "rigid_body_algorithms.hpp"
 #include "spatial_algebra.hpp"
 
@@ -24,7 +25,7 @@ Workspace::Workspace(const RobotModel& model)
       generalized_force(VecX::Zero(model.nv())),
       acceleration(VecX::Zero(model.nv())),
       rhs(VecX::Zero(model.nv())),
-      cholesky(model.nv()),
+      factor(MatX::Zero(model.nv(), model.nv())),
       data_(std::make_unique<detail::WorkspaceData>(model)) {}
 
 Workspace::~Workspace() = default;
@@ -112,12 +113,11 @@ const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen
   const int nb = model.base_dofs();
   ws.rhs.head(nb) = -ws.bias.head(nb);  // eq 14 with τ = 0 on the base
   ws.rhs.tail(model.num_links()) = joint_torque - ws.bias.tail(model.num_links());
-  ws.cholesky.compute(ws.mass_matrix);
-  if (ws.cholesky.info() != Eigen::Success) {
+  // M is consumed by the factorisation: factor a copy so ws.mass_matrix stays M(q).
+  ws.factor = ws.mass_matrix;
+  ws.acceleration = ws.rhs;
+  if (!detail::cholesky_solve_in_place(ws.factor, ws.acceleration)) {
     ws.acceleration.setConstant(std::numeric_limits<double>::quiet_NaN());
-  } else {
-    ws.acceleration = ws.rhs;
-    ws.cholesky.solveInPlace(ws.acceleration);
   }
   return ws.acceleration;
 }

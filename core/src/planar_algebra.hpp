@@ -48,21 +48,22 @@ struct PlanarAlgebra {
   }
 
   static Transform joint_transform(const LinkSpec& link, double q_i) {
-    // Planar validation guarantees origin rotations about z and axes along ±z or in-plane.
-    const double origin_angle = std::atan2(link.origin.rotation(1, 0), link.origin.rotation(0, 0));
+    // Planar validation guarantees origin rotations about z and axes along ±z or in-plane,
+    // so the origin's angle is read off its rotation: (cos, sin) = (R00, R10).
+    const double c_o = link.origin.rotation(0, 0), s_o = link.origin.rotation(1, 0);
     Transform X;
-    Vec2 position = link.origin.position.head<2>();
-    double angle = origin_angle;
+    X.r = link.origin.position.head<2>();
     if (link.joint == JointType::Revolute) {
-      angle += link.axis.z() * q_i;  // axis is ±e_z
+      const double angle = link.axis.z() * q_i;  // axis is ±e_z
+      const double c = std::cos(angle), s = std::sin(angle);
+      X.cos_a = c_o * c - s_o * s;  // cos(origin + angle)
+      X.sin_a = s_o * c + c_o * s;
     } else {
-      const double c = std::cos(origin_angle), s = std::sin(origin_angle);
       const Vec2 axis = link.axis.head<2>();
-      position += q_i * Vec2(c * axis.x() - s * axis.y(), s * axis.x() + c * axis.y());
+      X.cos_a = c_o;
+      X.sin_a = s_o;
+      X.r += q_i * Vec2(c_o * axis.x() - s_o * axis.y(), s_o * axis.x() + c_o * axis.y());
     }
-    X.cos_a = std::cos(angle);
-    X.sin_a = std::sin(angle);
-    X.r = position;
     return X;
   }
 

@@ -47,6 +47,14 @@ struct AlgorithmData {
   typename A::BaseSubspace S_B;    // base velocity map (kDim x base dofs)
 };
 
+// S_B v_B as a sum of fixed-size columns (a dynamic product would go through GEMV).
+template <class A, class Vector>
+typename A::Motion base_twist(const AlgorithmData<A>& d, const Vector& v, int nb) {
+  typename A::Motion twist = A::Motion::Zero();
+  for (int b = 0; b < nb; ++b) twist += d.S_B.col(b) * v(b);
+  return twist;
+}
+
 // Joint transforms X_i(q) and the base velocity map S_B(q).
 template <class A>
 void update_kinematics(const RobotModel& model, AlgorithmData<A>& d, const Eigen::Ref<const VecX>& q) {
@@ -61,7 +69,7 @@ void update_kinematics(const RobotModel& model, AlgorithmData<A>& d, const Eigen
 template <class A>
 void update_velocities(const RobotModel& model, AlgorithmData<A>& d, const Eigen::Ref<const VecX>& v) {
   const int nb = model.base_dofs();
-  d.v[0] = d.S_B * v.head(nb);
+  d.v[0] = base_twist(d, v, nb);
   for (int i = 1; i <= model.num_links(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     d.v[k] = A::apply(d.X[k], d.v[k - 1]) + d.S[k] * v(nb + i - 1);
@@ -75,9 +83,9 @@ void inverse_dynamics(const RobotModel& model, AlgorithmData<A>& d, const Eigen:
                       const VecX* vdot, VecX& tau) {
   const int nb = model.base_dofs();
   const int n = model.num_links();
-  d.v[0] = d.S_B * v.head(nb);
+  d.v[0] = base_twist(d, v, nb);
   d.a[0] = A::base_bias(d.v[0]);
-  if (vdot != nullptr) d.a[0] += d.S_B * vdot->head(nb);
+  if (vdot != nullptr) d.a[0] += base_twist(d, *vdot, nb);
   d.f[0] = A::multiply(d.inertia[0], d.a[0]) +
            A::cross_force(d.v[0], A::multiply(d.inertia[0], d.v[0]));
   for (int i = 1; i <= n; ++i) {
@@ -94,7 +102,7 @@ void inverse_dynamics(const RobotModel& model, AlgorithmData<A>& d, const Eigen:
     tau(nb + i - 1) = A::dot(d.S[k], d.f[k]);
     d.f[k - 1] += A::apply_transpose(d.X[k], d.f[k]);
   }
-  tau.head(nb) = d.S_B.transpose() * d.f[0];
+  for (int b = 0; b < nb; ++b) tau(b) = d.S_B.col(b).dot(d.f[0]);
 }
 
 // CRBA (needs update_kinematics): writes the full symmetric M(q) (nv x nv).

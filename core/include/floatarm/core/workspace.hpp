@@ -5,8 +5,6 @@
 
 #include <memory>
 
-#include <Eigen/Cholesky>
-
 #include "floatarm/core/robot_model.hpp"
 
 namespace floatarm::core {
@@ -31,7 +29,7 @@ class Workspace {
   VecX generalized_force;  // τ from inverse dynamics, nv
   VecX acceleration;       // v̇ from forward dynamics, nv
   VecX rhs;                // scratch: τ − N, nv
-  Eigen::LLT<MatX> cholesky;
+  MatX factor;             // scratch: Cholesky factor of M, nv x nv
 
   detail::WorkspaceData& data() { return *data_; }
 

@@ -1,0 +1,45 @@
+#pragma once
+// In-place Cholesky factorisation and solve for the small dense SPD mass
+// matrices of floatarm (nv <= 22). Plain loops beat Eigen's general LLT and
+// triangular solvers at these sizes, which matters in forward dynamics: it
+// runs four times per integration step.
+
+#include <cmath>
+
+#include "floatarm/core/types.hpp"
+
+namespace floatarm::core::detail {
+
+// Overwrites the lower triangle of A (n x n, SPD) with L, A = L Lᵀ, then solves
+// A x = b in place. Returns false if A is not positive definite (numerically).
+inline bool cholesky_solve_in_place(MatX& A, VecX& b) {
+  const Eigen::Index n = A.rows();
+  double* a = A.data();  // column-major: a[i + j n] = A(i, j)
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double diagonal = a[j + j * n];
+    for (Eigen::Index k = 0; k < j; ++k) diagonal -= a[j + k * n] * a[j + k * n];
+    if (!(diagonal > 0.0)) return false;
+    const double l_jj = std::sqrt(diagonal);
+    a[j + j * n] = l_jj;
+    const double inverse = 1.0 / l_jj;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double sum = a[i + j * n];
+      for (Eigen::Index k = 0; k < j; ++k) sum -= a[i + k * n] * a[j + k * n];
+      a[i + j * n] = sum * inverse;
+    }
+  }
+  double* x = b.data();
+  for (Eigen::Index i = 0; i < n; ++i) {  // L y = b
+    double sum = x[i];
+    for (Eigen::Index k = 0; k < i; ++k) sum -= a[i + k * n] * x[k];
+    x[i] = sum / a[i + i * n];
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ x = y
+    double sum = x[i];
+    for (Eigen::Index k = i + 1; k < n; ++k) sum -= a[k + i * n] * x[k];
+    x[i] = sum / a[i + i * n];
+  }
+  return true;
+}
+
+}  // namespace floatarm::core::detail
