@@ -35,6 +35,8 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+find_package(nlohmann_json 3.11 REQUIRED)
+add_subdirectory(server)
 
 if(FLOATARM_BUILD_TESTS)
   enable_testing()

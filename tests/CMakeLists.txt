@@ -5,6 +5,17 @@ target_link_libraries(floatarm_core_tests PRIVATE floatarm_core GTest::gtest_mai
 target_include_directories(floatarm_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 gtest_discover_tests(floatarm_core_tests DISCOVERY_TIMEOUT 60)
 
+# The codec and the CLI; the CLI tests run the built `floatarm` as a subprocess.
+file(GLOB FLOATARM_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*_test.cpp)
+add_executable(floatarm_server_tests ${FLOATARM_SERVER_TESTS})
+target_link_libraries(floatarm_server_tests PRIVATE floatarm_codec GTest::gtest_main)
+target_include_directories(floatarm_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(floatarm_server_tests PRIVATE
+  FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
+  FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(floatarm_server_tests floatarm)
+gtest_discover_tests(floatarm_server_tests DISCOVERY_TIMEOUT 60)
+
 if(FLOATARM_WITH_MUJOCO)
   find_package(mujoco REQUIRED)
   file(GLOB FLOATARM_MUJOCO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/*_test.cpp)

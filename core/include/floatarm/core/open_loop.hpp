@@ -23,7 +23,7 @@ struct OpenLoopSpec {
   VecX v0;                                // nv; empty = at rest
   std::vector<TorqueKnot> torque_profile; // sorted by time; before the first knot τ = 0
   double duration_s = 1.0;
-  double control_period_s = 0.01;         // torque hold (zero-order hold), s
+  double control_period_s = 0.005;        // torque hold (zero-order hold), s; the scenario default
   IntegratorOptions integrator;
   int sample_every = 1;                   // keep every k-th control period (and the last)
 };

@@ -71,7 +71,9 @@ struct ScenarioSpec {
   double mass_ratio_estimate = 0.0;
   EocSpec eoc;
   IkOptions ik;
-  double control_period_s = 0.01;       // joint servo rate 100 Hz; torques held per period
+  // Joint servo period (200 Hz), torques held over it. At 100 Hz the discrete PD with the
+  // straight-arm gains of the notes goes unstable when the arm folds (docs/scenario.md).
+  double control_period_s = 0.005;
   IntegratorOptions integrator;
   RecordSpec record;
 };

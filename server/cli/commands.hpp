@@ -1,0 +1,13 @@
+#pragma once
+// The subcommands. To add one (`run`, `sweep`, `serve`, ...): write
+// <name>_command.cpp defining `const Command& <name>_command()`, declare it
+// here and add it to the table in main.cpp.
+
+#include "command.hpp"
+
+namespace floatarm::server::cli {
+
+const Command& dynamics_command();
+const Command& simulate_command();
+
+}  // namespace floatarm::server::cli
