@@ -77,7 +77,8 @@ constexpr const char* kPaperDynamics = R"({
   "model": {"paper": {"mass_ratio": 3}},
   "states": [
     {},
-    {"q": [0.1, -0.9, 0.2, 0.5, -1.2], "v": [0.01, -0.02, 0.03, 0.4, -0.5], "joint_torque": [30, -12]}
+    {"q": [0.1, -0.9, 0.2, 0.5, -1.2], "v": [0.01, -0.02, 0.03, 0.4, -0.5],
+     "joint_torque": [30, -12]}
   ]
 })";
 
