@@ -71,7 +71,10 @@ const char* termination_mark(Termination t) {
 // "a:b:c" as the tables print it, with a mark for how the run ended.
 std::string cell_text(const ScenarioResult& r) {
   std::string text;
-  for (double e : r.errors_cm()) text += (text.empty() ? "" : ":") + format_cm(e);
+  for (double e : r.errors_cm()) {
+    if (!text.empty()) text += ':';
+    text += format_cm(e);
+  }
   if (text.empty()) text = "–";
   return text + termination_mark(r.termination);
 }
