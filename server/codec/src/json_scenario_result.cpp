@@ -1,0 +1,99 @@
+#include <cmath>
+
+#include "floatarm/core/robot_model.hpp"
+#include "floatarm/server/codec/csv.hpp"
+#include "floatarm/server/codec/json_scenario.hpp"
+
+namespace floatarm::server::codec {
+namespace {
+
+Json vector_json(const core::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+Json movement_to_json(const core::MovementResult& m) {
+  return Json{{"index", m.index},
+              {"servo", m.index > 0},
+              {"start_time_s", m.start_time_s},
+              {"duration_s", m.duration_s},
+              {"completed", m.completed},
+              {"error_m", number_or_null(m.error_m)},
+              {"error_cm", number_or_null(100.0 * m.error_m)},
+              {"eoc", m.eoc},
+              {"delta_e_percent", m.delta_e_percent},
+              {"num_updates", m.update_times_s.size()},
+              {"update_times_s", m.update_times_s},
+              {"energy_J", m.energy_J}};
+}
+
+}  // namespace
+
+Json scenario_result_to_json(const core::ScenarioResult& r, bool with_trajectory) {
+  Json out;
+  out["termination"] = core::to_string(r.termination);
+  out["termination_movement"] = r.termination_movement;
+  out["message"] = r.message;
+  out["errors_cm"] = r.errors_cm();  // ACC_e after each movement, as the paper's tables
+  out["final_error_m"] = r.final_error_m;
+  out["servos"] = r.servos();
+  out["num_updates"] = r.num_updates;  // NUM_u
+  out["energy_J"] = r.energy_J;        // EN_j
+  out["base"] = {{"final_displacement_m", r.base.final_displacement_m},  // DIST_b
+                 {"max_displacement_m", r.base.max_displacement_m},
+                 {"final_rotation_rad", r.base.final_rotation_rad},
+                 {"max_rotation_rad", r.base.max_rotation_rad},
+                 {"peak_linear_acceleration_m_s2", r.base.peak_linear_acceleration_m_s2},
+                 {"peak_angular_acceleration_rad_s2", r.base.peak_angular_acceleration_rad_s2}};
+  out["simulated_time_s"] = r.simulated_time_s;
+  Json movements = Json::array();
+  for (const core::MovementResult& m : r.movements) movements.push_back(movement_to_json(m));
+  out["movements"] = movements;
+  if (with_trajectory) {
+    Json samples = Json::array();
+    for (const core::ScenarioSample& s : r.trajectory) {
+      samples.push_back(Json{{"time_s", s.time_s},
+                             {"movement", s.movement},
+                             {"q", vector_json(s.q)},
+                             {"v", vector_json(s.v)},
+                             {"joint_desired", vector_json(s.joint_desired)},
+                             {"joint_velocity_desired", vector_json(s.joint_velocity_desired)},
+                             {"torque", vector_json(s.torque)},
+                             {"end_effector_m", {s.end_effector_m.x(), s.end_effector_m.y(), s.end_effector_m.z()}}});
+    }
+    out["trajectory"] = samples;
+  }
+  return out;
+}
+
+void write_scenario_trajectory_csv(std::ostream& out, const core::ScenarioSpec& spec,
+                                   const core::ScenarioResult& result) {
+  const core::RobotModel model(spec.model);
+  const int n = model.num_links();
+  out << "time_s,movement";
+  if (model.planar()) {
+    out << ",base_x_m,base_y_m,base_phi_rad";
+  } else {
+    out << ",base_x_m,base_y_m,base_z_m,base_qw,base_qx,base_qy,base_qz";
+  }
+  for (int i = 0; i < n; ++i) {
+    const char* unit = model.link(i).joint == core::JointType::Revolute ? "rad" : "m";
+    const char* torque_unit = model.link(i).joint == core::JointType::Revolute ? "Nm" : "N";
+    out << ",joint" << i << "_q_desired_" << unit << ",joint" << i << "_q_" << unit << ",joint" << i
+        << "_v_desired_" << unit << "_s,joint" << i << "_v_" << unit << "_s,joint" << i << "_torque_"
+        << torque_unit;
+  }
+  out << ",end_effector_x_m,end_effector_y_m,end_effector_z_m\n";
+  const int base_coords = model.base_coords(), base_dofs = model.base_dofs();
+  for (const core::ScenarioSample& s : result.trajectory) {
+    out << format_number(s.time_s) << ',' << s.movement;
+    for (int k = 0; k < base_coords; ++k) out << ',' << format_number(s.q(k));
+    for (int i = 0; i < n; ++i) {
+      out << ',' << format_number(s.joint_desired(i)) << ',' << format_number(s.q(base_coords + i)) << ','
+          << format_number(s.joint_velocity_desired(i)) << ',' << format_number(s.v(base_dofs + i)) << ','
+          << format_number(s.torque(i));
+    }
+    out << ',' << format_number(s.end_effector_m.x()) << ',' << format_number(s.end_effector_m.y()) << ','
+        << format_number(s.end_effector_m.z()) << '\n';
+  }
+}
+
+}  // namespace floatarm::server::codec

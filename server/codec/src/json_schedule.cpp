@@ -1,0 +1,93 @@
+#include "floatarm/server/codec/json_schedule.hpp"
+
+#include <type_traits>
+
+#include "floatarm/server/codec/json_reader.hpp"
+
+namespace floatarm::server::codec {
+namespace {
+
+core::NegativeShift negative_shift_from_json(const Json& value, const std::string& path) {
+  return read_enum<core::NegativeShift>(
+      value, path, {{"stretch", core::NegativeShift::Stretch}, {"shift_later", core::NegativeShift::ShiftLater}});
+}
+
+}  // namespace
+
+core::HeuristicCoefficients coefficients_from_json(const Json& value) {
+  core::HeuristicCoefficients c;
+  ObjectReader reader(value, "");
+  reader.read_number("a0", c.a0);
+  reader.read_number("a1", c.a1);
+  reader.read_number("a2", c.a2);
+  reader.read_number("k0", c.k0);
+  reader.read_number("k1", c.k1);
+  reader.read_number("c0", c.c0);
+  reader.read_number("c1", c.c1);
+  reader.read_number("divisor", c.divisor);
+  reader.read_number("t_last", c.t_last);
+  reader.finish();
+  core::validate(c, "");
+  return c;
+}
+
+Json coefficients_to_json(const core::HeuristicCoefficients& c) {
+  return Json{{"a0", c.a0}, {"a1", c.a1}, {"a2", c.a2}, {"k0", c.k0},          {"k1", c.k1},
+              {"c0", c.c0}, {"c1", c.c1}, {"divisor", c.divisor}, {"t_last", c.t_last}};
+}
+
+core::UpdateSchedule schedule_from_json(const Json& value) {
+  ObjectReader reader(value, "");
+  const core::UpdateSchedule type = read_enum<core::UpdateSchedule>(
+      reader.require("type"), "type",
+      {{"none", core::NoUpdates{}}, {"single", core::SingleUpdate{}}, {"fixed", core::FixedUpdates{}},
+       {"heuristic", core::HeuristicUpdates{}}});
+  core::UpdateSchedule schedule = type;
+  std::visit(
+      [&](auto& s) {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, core::SingleUpdate>) {
+          reader.read_number("at_percent", s.at_percent);
+        } else if constexpr (std::is_same_v<S, core::FixedUpdates>) {
+          reader.read_number("start_percent", s.start_percent);
+          reader.read_number("every_percent", s.every_percent);
+          reader.read_number("until_percent", s.until_percent);
+        } else if constexpr (std::is_same_v<S, core::HeuristicUpdates>) {
+          if (const Json* c = reader.get("coefficients")) {
+            s.coefficients = with_prefix("coefficients", [&] { return coefficients_from_json(*c); });
+          }
+          if (const Json* shift = reader.get("negative_shift")) {
+            s.negative_shift = negative_shift_from_json(*shift, "negative_shift");
+          }
+        }
+      },
+      schedule);
+  reader.finish();
+  core::validate(schedule, "");
+  return schedule;
+}
+
+Json schedule_to_json(const core::UpdateSchedule& schedule) {
+  return std::visit(
+      [](const auto& s) -> Json {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, core::NoUpdates>) {
+          return Json{{"type", "none"}};
+        } else if constexpr (std::is_same_v<S, core::SingleUpdate>) {
+          return Json{{"type", "single"}, {"at_percent", s.at_percent}};
+        } else if constexpr (std::is_same_v<S, core::FixedUpdates>) {
+          return Json{{"type", "fixed"},
+                      {"start_percent", s.start_percent},
+                      {"every_percent", s.every_percent},
+                      {"until_percent", s.until_percent}};
+        } else {
+          return Json{{"type", "heuristic"},
+                      {"coefficients", coefficients_to_json(s.coefficients)},
+                      {"negative_shift",
+                       s.negative_shift == core::NegativeShift::Stretch ? "stretch" : "shift_later"}};
+        }
+      },
+      schedule);
+}
+
+}  // namespace floatarm::server::codec
