@@ -35,6 +35,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(study)
 find_package(nlohmann_json 3.11 REQUIRED)
 add_subdirectory(server)
 

@@ -5,6 +5,13 @@ target_link_libraries(floatarm_core_tests PRIVATE floatarm_core GTest::gtest_mai
 target_include_directories(floatarm_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 gtest_discover_tests(floatarm_core_tests DISCOVERY_TIMEOUT 60)
 
+# Sweeps, caches, aggregates and NLopt studies (tiny grids: this also runs under ASan/UBSan).
+file(GLOB FLOATARM_STUDY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*_test.cpp)
+add_executable(floatarm_study_tests ${FLOATARM_STUDY_TESTS})
+target_link_libraries(floatarm_study_tests PRIVATE floatarm_study GTest::gtest_main)
+target_include_directories(floatarm_study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+gtest_discover_tests(floatarm_study_tests DISCOVERY_TIMEOUT 60)
+
 # The codec and the CLI; the CLI tests run the built `floatarm` as a subprocess.
 file(GLOB FLOATARM_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*_test.cpp)
 add_executable(floatarm_server_tests ${FLOATARM_SERVER_TESTS})
