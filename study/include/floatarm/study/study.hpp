@@ -1,0 +1,114 @@
+#pragma once
+// An optimisation study (issue 4 §2): NLopt fits the chosen coefficients of
+// the §9.1 heuristic to minimise an objective over a training sweep, then the
+// paper's and the fitted coefficients are compared on the training and the
+// validation sweep.
+//
+// Each evaluation the optimiser asks for is recorded in the EvaluationStore
+// (coefficients, objective, components, wall time, failed flag and message).
+// An evaluation that throws or gives a non-finite value is a failed
+// evaluation: recorded, and the optimiser is told optimizer.failed_objective.
+// The best successful evaluation is kept by the study itself (COBYLA, ISRES and
+// others return their last or their own point, not necessarily the best seen).
+//
+// Resume: when the store already holds evaluations, the optimiser's requests are
+// answered from it, in order, while their coefficients match bit for bit (NLopt
+// is deterministic given its inputs and seed), so a restarted study replays
+// its history at no cost and continues where it stopped. At the first mismatch
+// the stale rest is discarded and computing starts.
+//
+// Cancellation: the token is checked before every evaluation and inside the
+// grid objective's sweep; the study then calls nlopt::opt::force_stop() from
+// inside the objective and reports forced_stop, keeping the best so far. The
+// interrupted evaluation is not recorded.
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "floatarm/study/evaluation_store.hpp"
+#include "floatarm/study/grid_objective.hpp"
+#include "floatarm/study/optimizer_spec.hpp"
+
+namespace floatarm::study {
+
+struct StudySpec {
+  SweepSpec training;
+  std::optional<SweepSpec> validation;
+  std::vector<CoefficientSpec> coefficients;  // empty = all nine, default bounds and starts
+  ObjectiveSpec objective;
+  OptimizerSpec optimizer;
+};
+
+// Calls on the thread running run_study.
+class StudyObserver {
+ public:
+  virtual ~StudyObserver() = default;
+  // After each evaluation is recorded (replayed ones included); `best` is the
+  // best successful evaluation so far, or nullptr.
+  virtual void on_evaluation(const EvaluationRecord& record, const EvaluationRecord* best) = 0;
+};
+
+struct StudyOptions {
+  unsigned threads = 0;                         // sweep workers per evaluation, 0 = one per core
+  EvaluationCache* cache = nullptr;             // optional; an in-memory one is made when null
+  EvaluationStore* store = nullptr;             // optional; an in-memory one is made when null
+  StudyObserver* observer = nullptr;            // optional
+  SweepProgressSink* sweep_progress = nullptr;  // progress inside each grid evaluation
+  const CancellationToken* cancel = nullptr;    // optional
+};
+
+// An objective evaluated at one set of coefficients outside the optimisation.
+struct ObjectiveReport {
+  CoefficientValues coefficients;
+  bool failed = false;
+  std::string message;
+  ObjectiveValue value;
+};
+
+struct StudyResult {
+  std::vector<Coefficient> names;  // the fitted coefficients, in order
+  std::vector<double> start;
+  std::vector<double> fitted;            // the best evaluation's (start when none succeeded)
+  std::optional<EvaluationRecord> best;  // the best successful evaluation
+  core::HeuristicCoefficients fitted_coefficients;  // the paper's, with `fitted` set
+
+  OptimizerResult result = OptimizerResult::Success;  // of the main run
+  std::optional<OptimizerResult> polish_result;
+  std::string message;  // NLopt's or the study's explanation, if any
+  bool cancelled = false;
+
+  std::uint64_t evaluations = 0;  // recorded (replayed included)
+  std::uint64_t failed_evaluations = 0;
+  std::uint64_t replayed = 0;   // answered from the store
+  std::uint64_t discarded = 0;  // stale stored evaluations dropped
+  double wall_time_s = 0.0;
+
+  // The paper's coefficients (for the fitted names; the rest as in each sweep)
+  // and the fitted ones, on the training and validation objectives. Absent when
+  // cancelled or when there is no validation objective.
+  std::optional<ObjectiveReport> paper_training;
+  std::optional<ObjectiveReport> fitted_training;
+  std::optional<ObjectiveReport> paper_validation;
+  std::optional<ObjectiveReport> fitted_validation;
+};
+
+// The coefficient specs with their defaults filled in, validated against `sweeps`
+// (the start must pass core's validate() on every heuristic schedule). Throws
+// SpecError (`coefficients[2].start: must be within [lower, upper]`).
+std::vector<CoefficientSpec> resolve_coefficients(const std::vector<CoefficientSpec>& specs,
+                                                  const std::vector<const SweepSpec*>& sweeps = {});
+
+// Validates everything run_study would (SpecError with the field path).
+void validate(const StudySpec& spec);
+
+// The grid study: GridObjectives on spec.training and spec.validation.
+StudyResult run_study(const StudySpec& spec, const StudyOptions& options = {});
+
+// The same machinery for any objective (a synthetic one in the tests).
+StudyResult run_study(const std::vector<CoefficientSpec>& coefficients,
+                      const OptimizerSpec& optimizer, Objective& training, Objective* validation,
+                      const StudyOptions& options = {});
+
+}  // namespace floatarm::study

@@ -1,0 +1,114 @@
+// The grid objective on a tiny grid, checked against the scenarios run one by
+// one: the statistic, the weights, and the errors of points that did not give one.
+
+#include "floatarm/study/grid_objective.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "floatarm/core/scenario_runner.hpp"
+#include "floatarm/core/spec_error.hpp"
+#include "study_fixtures.hpp"
+
+namespace floatarm::study {
+namespace {
+
+const CancellationToken kNever;
+
+// The tiny sweep's scenarios with these coefficients, run directly.
+std::vector<core::ScenarioResult> run_directly(const CoefficientValues& coefficients) {
+  SweepSpec sweep = testing::tiny_sweep();
+  apply_coefficients(sweep, coefficients);
+  const SweepGrid grid(sweep);
+  std::vector<core::ScenarioResult> results;
+  for (std::uint64_t i = 0; i < grid.size(); ++i)
+    results.push_back(core::run_scenario(grid.scenario(i)));
+  return results;
+}
+
+TEST(GridObjective, TheMeanFirstMovementErrorOfTheGrid) {
+  const CoefficientValues c = {{Coefficient::A0, 50.0}};
+  const std::vector<core::ScenarioResult> direct = run_directly(c);
+  GridObjective objective(testing::tiny_sweep(), ObjectiveSpec{});
+  const ObjectiveValue v = objective.evaluate(c, kNever);
+  const double e0 = direct[0].movements[0].error_m, e1 = direct[1].movements[0].error_m;
+  EXPECT_DOUBLE_EQ(v.value, (e0 + e1) / 2.0);
+  EXPECT_DOUBLE_EQ(v.components.error_m, v.value);
+  EXPECT_EQ(v.components.points, 2u);
+  EXPECT_EQ(v.components.failed_points, 0u);
+  EXPECT_DOUBLE_EQ(v.components.mean_num_updates,
+                   (direct[0].num_updates + direct[1].num_updates) / 2.0);
+
+  // Another coefficient value is another grid: the objective moves.
+  EXPECT_NE(objective.evaluate({{Coefficient::A0, 30.0}}, kNever).value, v.value);
+}
+
+TEST(GridObjective, MaxOfTheFinalErrorPlusWeights) {
+  const std::vector<core::ScenarioResult> direct = run_directly({});
+  ObjectiveSpec spec;
+  spec.error = ErrorMeasure::Final;
+  spec.statistic = Statistic::Max;
+  spec.num_updates_weight_m = 0.01;
+  spec.energy_weight_m_per_J = 1e-6;
+  spec.servos_weight_m = 0.1;
+  GridObjective objective(testing::tiny_sweep(), spec);
+  const ObjectiveValue v = objective.evaluate({}, kNever);
+  const double worst = std::max(direct[0].final_error_m, direct[1].final_error_m);
+  EXPECT_DOUBLE_EQ(v.components.error_m, worst);
+  const double updates = (direct[0].num_updates + direct[1].num_updates) / 2.0;
+  const double energy = (direct[0].energy_J + direct[1].energy_J) / 2.0;
+  const double servos = (direct[0].servos() + direct[1].servos()) / 2.0;
+  EXPECT_NEAR(v.value, worst + 0.01 * updates + 1e-6 * energy + 0.1 * servos, 1e-12);
+}
+
+TEST(GridObjective, AFailedPointCountsWithThePenaltyError) {
+  SweepSpec sweep = testing::tiny_sweep();
+  sweep.axes.targets = TargetList{core::Vec3(0.0, 1.0, 0.0)};
+  sweep.axes.fields.push_back({"servoing.tolerance_m", ValueList{0.01, -1.0}});  // the 2nd throws
+  ObjectiveSpec spec;
+  spec.failed_point_error_m = 5.0;
+  GridObjective objective(sweep, spec);
+  const ObjectiveValue v = objective.evaluate({}, kNever);
+  EXPECT_EQ(v.components.failed_points, 1u);
+  const double good = run_directly({})[0].movements[0].error_m;
+  EXPECT_DOUBLE_EQ(v.value, (good + 5.0) / 2.0);
+}
+
+TEST(GridObjective, AnUnfinishedFirstMovementCountsWhereTheRunStopped) {
+  SweepSpec sweep = testing::tiny_sweep();
+  sweep.axes.targets = TargetList{core::Vec3(6.0, 0.0, 0.0)};  // beyond the 4 m arm
+  GridObjective objective(sweep, ObjectiveSpec{});
+  const ObjectiveValue v = objective.evaluate({}, kNever);
+  SweepGrid grid(sweep);
+  const core::ScenarioResult direct = core::run_scenario(grid.scenario(0));
+  ASSERT_FALSE(direct.movements[0].completed);
+  EXPECT_EQ(v.components.unfinished_points, 1u);
+  EXPECT_DOUBLE_EQ(v.value, direct.final_error_m);
+  EXPECT_GT(v.value, 1.0);
+}
+
+TEST(GridObjective, InvalidCoefficientsOrAllPointsFailingThrow) {
+  GridObjective objective(testing::tiny_sweep(), ObjectiveSpec{});
+  // a0 + a1 > 100 %: core refuses the heuristic, so every scenario is invalid.
+  EXPECT_THROW(objective.evaluate({{Coefficient::A0, 90.0}}, kNever), core::SpecError);
+  SweepSpec sweep = testing::tiny_sweep();
+  sweep.axes.fields.push_back({"eoc.gain", ValueList{2.0}});
+  GridObjective failing(sweep, ObjectiveSpec{});
+  EXPECT_THROW(failing.evaluate({}, kNever), std::runtime_error);
+}
+
+TEST(GridObjective, BadSpecsNameTheField) {
+  ObjectiveSpec spec;
+  spec.servos_weight_m = -1.0;
+  try {
+    validate(spec);
+    FAIL();
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "objective.servos_weight_m");
+  }
+}
+
+}  // namespace
+}  // namespace floatarm::study
