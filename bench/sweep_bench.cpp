@@ -4,6 +4,9 @@
 // every iteration simulates all 25 scenarios. Timed by wall clock (the work is
 // on the worker threads, so the benchmark thread's CPU time means nothing):
 // each iteration's run_sweep is timed and reported with SetIterationTime.
+// The process CPU time per sweep is kept beside it: on an idle machine the
+// speed-up is about N × CPU(1) / CPU(N), and on a loaded one the CPU ratio
+// still shows whether the parallel sweep does more work than the serial one.
 // Target (issue 4 §5): at least 1.8× the throughput on 2 threads as on 1.
 
 #include <benchmark/benchmark.h>
@@ -11,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -38,12 +42,24 @@ std::map<unsigned, std::vector<double>>& wall_times() {  // seconds per sweep, b
   return times;
 }
 
+std::map<unsigned, std::vector<double>>& cpu_times() {  // process CPU seconds per sweep
+  static std::map<unsigned, std::vector<double>> times;
+  return times;
+}
+
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void sweep(benchmark::State& state, unsigned threads) {
   const study::SweepGrid& grid = paper_grid();
   study::SweepOptions options;
   options.threads = threads;
   options.keep_results = false;
   for (auto _ : state) {
+    const double cpu_start = process_cpu_s();
     const auto start = std::chrono::steady_clock::now();
     const study::SweepResult result = study::run_sweep(grid, options);
     const double seconds =
@@ -54,6 +70,7 @@ void sweep(benchmark::State& state, unsigned threads) {
     }
     state.SetIterationTime(seconds);
     wall_times()[threads].push_back(seconds);
+    cpu_times()[threads].push_back(process_cpu_s() - cpu_start);
   }
   state.counters["scenarios_per_s"] =
       benchmark::Counter(static_cast<double>(grid.size()) * static_cast<double>(state.iterations()),
@@ -68,18 +85,21 @@ double median(std::vector<double> v) {
 
 void print_summary(std::FILE* out) {
   const double n = static_cast<double>(paper_grid().size());
-  const double one = median(wall_times()[1]);
-  const double two = median(wall_times()[2]);
-  std::fprintf(out,
-               "\nSummary (median wall time per sweep of the paper's R_M = 3 grid, %d scenarios)\n",
+  std::fprintf(out, "\nSummary (median per sweep of the paper's R_M = 3 grid, %d scenarios)\n",
                static_cast<int>(n));
-  if (one > 0.0)
-    std::fprintf(out, "  1 thread : %8.1f ms  %6.1f scenarios/s\n", one * 1e3, n / one);
-  if (two > 0.0)
-    std::fprintf(out, "  2 threads: %8.1f ms  %6.1f scenarios/s\n", two * 1e3, n / two);
+  for (unsigned threads : {1u, 2u}) {
+    const double wall = median(wall_times()[threads]);
+    if (wall <= 0.0) continue;
+    std::fprintf(out, "  %u thread%s: %8.1f ms wall  %6.1f scenarios/s  %8.1f ms CPU\n", threads,
+                 threads == 1 ? " " : "s", wall * 1e3, n / wall,
+                 median(cpu_times()[threads]) * 1e3);
+  }
+  const double one = median(wall_times()[1]), two = median(wall_times()[2]);
   if (one > 0.0 && two > 0.0) {
     std::fprintf(out, "  speed-up 2 / 1 threads: %.2fx  target >= %.1fx: %s\n", one / two,
                  kTargetSpeedup, one / two >= kTargetSpeedup ? "met" : "MISSED");
+    std::fprintf(out, "  CPU per sweep, 2 / 1 threads: %.2f (1.00: no extra work in parallel)\n",
+                 median(cpu_times()[2]) / median(cpu_times()[1]));
   }
 }
 
