@@ -10,6 +10,6 @@ target_link_libraries(floatarm_codec PUBLIC floatarm_core nlohmann_json::nlohman
 # floatarm: the command-line tool, one file per subcommand behind a dispatcher.
 file(GLOB FLOATARM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(floatarm ${FLOATARM_CLI_SOURCES})
-target_link_libraries(floatarm PRIVATE floatarm_codec)
+target_link_libraries(floatarm PRIVATE floatarm_codec floatarm_study)
 target_compile_definitions(floatarm PRIVATE FLOATARM_VERSION="${PROJECT_VERSION}")
 set_target_properties(floatarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

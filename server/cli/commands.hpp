@@ -10,5 +10,6 @@ namespace floatarm::server::cli {
 const Command& dynamics_command();
 const Command& simulate_command();
 const Command& run_command();
+const Command& reproduce_command();
 
 }  // namespace floatarm::server::cli
