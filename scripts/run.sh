@@ -6,4 +6,4 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)" --target floatarm
-exec ./build/bin/floatarm simulate examples/open-loop.json --csv "$@"
+exec ./build/bin/floatarm run examples/scenarios/paper-default.json "$@"
