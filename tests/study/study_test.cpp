@@ -269,6 +269,34 @@ TEST(Study, BadSpecsAreRejectedWithTheFieldPath) {
   EXPECT_EQ(field_of(study(a0_c1(), penalty)), "optimizer.failed_objective");
 }
 
+// A cliff like a failed region's penalty: 1000 for a0 > 50, a flat 1e-20 · c1 below.
+class Cliff final : public Objective {
+ public:
+  ObjectiveValue evaluate(const CoefficientValues& c, const CancellationToken&) override {
+    return {c[0].value > 50.0 ? 1e3 : 1e-20 * c[1].value, {}};
+  }
+};
+
+TEST(Study, RoundoffLimitedIsReportedAsSuchAndTheBestIsKept) {
+  // NLopt 2.7.1's BOBYQA gives up on this cliff with NLOPT_ROUNDOFF_LIMITED, which its
+  // C++ API throws as nlopt::roundoff_limited.
+  Cliff objective;
+  OptimizerSpec spec = optimizer(Algorithm::Bobyqa, 200);
+  spec.stopping.xtol_rel = 1e-12;
+  InMemoryEvaluationStore store;
+  StudyOptions options;
+  options.store = &store;
+  const StudyResult r = run_study(a0_c1(), spec, objective, nullptr, options);
+  EXPECT_EQ(r.result, OptimizerResult::RoundoffLimited);
+  EXPECT_EQ(to_string(r.result), "roundoff_limited");
+  EXPECT_FALSE(r.cancelled);
+  ASSERT_TRUE(r.best.has_value());
+  EXPECT_LE(r.best->coefficients[0], 50.0);  // below the cliff
+  EXPECT_EQ(r.best->objective, min_recorded(store.load()));
+  EXPECT_EQ(store.size(), r.evaluations);
+  EXPECT_LT(r.evaluations, 200u);
+}
+
 TEST(OptimizerNames, EveryAlgorithmAndResultHasItsNloptName) {
   EXPECT_EQ(algorithm_from_name("NELDERMEAD"), Algorithm::NelderMead);
   EXPECT_EQ(algorithm_from_name("CRS2_LM"), Algorithm::Crs2Lm);
