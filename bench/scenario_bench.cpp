@@ -7,6 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "floatarm/core/integrator.hpp"
 #include "floatarm/core/scenario_runner.hpp"
 
 namespace {
@@ -46,6 +49,25 @@ void BM_TableII_25Scenarios(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(movements) / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_TableII_25Scenarios)->Unit(benchmark::kMillisecond);
+
+// The reference in the same run: the bare dynamics of the same simulated time
+// (30 s + one 6 s servo at the default control rate, constant torques), so
+// scenario / reference is the cost of the controller, IK and bookkeeping.
+void BM_Reference_BareDynamics36s(benchmark::State& state) {
+  const floatarm::core::RobotModel model(floatarm::core::paper_model_spec(3.0));
+  floatarm::core::Integrator integrator(model);
+  const ScenarioSpec defaults;
+  const long steps = std::lround(36.0 / defaults.control_period_s);
+  floatarm::core::VecX torque(2);
+  torque << 20.0, -10.0;
+  for (auto _ : state) {
+    floatarm::core::VecX q = floatarm::core::paper_initial_configuration(model);
+    floatarm::core::VecX v = floatarm::core::VecX::Zero(model.nv());
+    for (long k = 0; k < steps; ++k) integrator.step(q, v, torque, defaults.control_period_s);
+    benchmark::DoNotOptimize(q.data());
+  }
+}
+BENCHMARK(BM_Reference_BareDynamics36s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
