@@ -5,7 +5,7 @@
 file(GLOB FLOATARM_CODEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/codec/src/*.cpp)
 add_library(floatarm_codec STATIC ${FLOATARM_CODEC_SOURCES})
 target_include_directories(floatarm_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/codec/include)
-target_link_libraries(floatarm_codec PUBLIC floatarm_core nlohmann_json::nlohmann_json)
+target_link_libraries(floatarm_codec PUBLIC floatarm_core floatarm_study nlohmann_json::nlohmann_json)
 
 # floatarm: the command-line tool, one file per subcommand behind a dispatcher.
 file(GLOB FLOATARM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -11,5 +11,7 @@ const Command& dynamics_command();
 const Command& simulate_command();
 const Command& run_command();
 const Command& reproduce_command();
+const Command& sweep_command();
+const Command& study_command();
 
 }  // namespace floatarm::server::cli

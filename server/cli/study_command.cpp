@@ -1,0 +1,174 @@
+// `floatarm study`: an NLopt refit of the §9.1 heuristic's coefficients over a
+// training sweep, compared with the paper's on training and validation.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "commands.hpp"
+#include "errors.hpp"
+#include "floatarm/server/codec/csv.hpp"
+#include "floatarm/server/codec/json_study.hpp"
+#include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/study/evaluation_store.hpp"
+#include "floatarm/study/study.hpp"
+#include "input_output.hpp"
+#include "progress_bar.hpp"
+
+namespace floatarm::server::cli {
+namespace {
+
+using codec::Json;
+
+class Progress final : public study::StudyObserver {
+ public:
+  Progress(std::vector<study::Coefficient> names, long maxeval)
+      : names_(std::move(names)), maxeval_(maxeval), bar_("study"), terminal_(isatty(STDERR_FILENO) == 1) {}
+
+  void on_evaluation(const study::EvaluationRecord& record, const study::EvaluationRecord* best) override {
+    ++done_;
+    if (best != nullptr && best->index == record.index) {
+      std::string line = terminal_ ? "\r\033[K" : "";
+      char text[64];
+      std::snprintf(text, sizeof text, "evaluation %llu: best so far J = %.6g (",
+                    static_cast<unsigned long long>(record.index + 1), best->objective);
+      line += text;
+      for (std::size_t i = 0; i < names_.size() && i < best->coefficients.size(); ++i) {
+        line += (i ? ", " : "") + std::string(study::to_string(names_[i])) + " = " +
+                codec::format_number(best->coefficients[i]);
+      }
+      line += ")\n";
+      std::fputs(line.c_str(), stderr);
+    }
+    bar_.update(done_, std::max(done_, maxeval_));
+  }
+
+  void finish() { bar_.finish(); }
+
+ private:
+  std::vector<study::Coefficient> names_;
+  long maxeval_;
+  long done_ = 0;
+  ProgressBar bar_;
+  bool terminal_;
+};
+
+std::string evaluations_csv(const std::vector<study::EvaluationRecord>& records,
+                            const std::vector<study::Coefficient>& names) {
+  std::ostringstream out;
+  out << "index,phase";
+  for (study::Coefficient c : names) out << ',' << study::to_string(c);
+  out << ",objective,error_m,mean_num_updates,mean_energy_J,mean_servos,points,failed_points,"
+         "unfinished_points,reached_points,wall_time_s,failed,message\n";
+  for (const study::EvaluationRecord& r : records) {
+    out << r.index << ',' << r.phase;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      out << ',' << (i < r.coefficients.size() ? codec::format_number(r.coefficients[i]) : "");
+    }
+    const study::ObjectiveComponents& c = r.components;
+    std::string message = r.message;
+    for (char& ch : message) {
+      if (ch == '\n' || ch == ',') ch = ' ';
+      if (ch == '"') ch = '\'';
+    }
+    out << ',' << codec::format_number(r.objective) << ',' << codec::format_number(c.error_m) << ','
+        << codec::format_number(c.mean_num_updates) << ',' << codec::format_number(c.mean_energy_J) << ','
+        << codec::format_number(c.mean_servos) << ',' << c.points << ',' << c.failed_points << ','
+        << c.unfinished_points << ',' << c.reached_points << ',' << codec::format_number(r.wall_time_s) << ','
+        << (r.failed ? 1 : 0) << ',' << message << '\n';
+  }
+  return out.str();
+}
+
+std::string report_line(const char* label, const std::optional<study::ObjectiveReport>& report) {
+  if (!report) return "";
+  char text[200];
+  if (report->failed) {
+    std::snprintf(text, sizeof text, "  %-20s failed: %s\n", label, report->message.c_str());
+  } else {
+    const study::ObjectiveComponents& c = report->value.components;
+    std::snprintf(text, sizeof text, "  %-20s J = %.6g (error %.3g cm, %llu/%llu reached)\n", label,
+                  report->value.value, 100 * c.error_m, static_cast<unsigned long long>(c.reached_points),
+                  static_cast<unsigned long long>(c.points));
+  }
+  return text;
+}
+
+std::string summary_text(const study::StudyResult& r) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "result: %s after %llu evaluations (%llu failed) in %.1f s\n",
+                std::string(study::to_string(r.result)).c_str(), static_cast<unsigned long long>(r.evaluations),
+                static_cast<unsigned long long>(r.failed_evaluations), r.wall_time_s);
+  out << line;
+  if (!r.message.empty()) out << "message: " << r.message << '\n';
+  out << "coefficient      paper        fitted\n";
+  for (std::size_t i = 0; i < r.names.size(); ++i) {
+    std::snprintf(line, sizeof line, "  %-10s %12.6g %12.6g\n", std::string(study::to_string(r.names[i])).c_str(),
+                  study::paper_value(r.names[i]), i < r.fitted.size() ? r.fitted[i] : NAN);
+    out << line;
+  }
+  out << "objective:\n"
+      << report_line("training, paper", r.paper_training) << report_line("training, fitted", r.fitted_training)
+      << report_line("validation, paper", r.paper_validation)
+      << report_line("validation, fitted", r.fitted_validation);
+  return out.str();
+}
+
+int run(const ParsedArguments& args) {
+  const codec::StudyDocument document = codec::study_document_from_json(read_json(args.positionals()[0]));
+  const std::vector<study::CoefficientSpec> resolved = study::resolve_coefficients(document.study.coefficients);
+  std::vector<study::Coefficient> names;
+  for (const study::CoefficientSpec& c : resolved) names.push_back(c.name);
+
+  study::InMemoryEvaluationStore store;
+  Progress progress(names, document.study.optimizer.stopping.max_evaluations);
+  study::StudyOptions options;
+  options.threads = document.threads;
+  options.store = &store;
+  options.observer = &progress;
+  const study::StudyResult result = study::run_study(document.study, options);
+  progress.finish();
+
+  const std::vector<study::EvaluationRecord> records = store.load();
+  if (const auto csv = args.value("--output-csv")) write_text(csv, evaluations_csv(records, result.names));
+  if (const auto json_file = args.value("--output-json")) {
+    Json out = codec::study_result_to_json(result);
+    Json evaluations = Json::array();
+    for (const study::EvaluationRecord& r : records) evaluations.push_back(codec::evaluation_to_json(r, result.names));
+    out["evaluation_records"] = std::move(evaluations);
+    write_text(json_file, codec::format_json(out));
+  }
+  write_text(std::nullopt, summary_text(result));
+  return result.best ? kExitOk : kExitFailure;
+}
+
+constexpr OptionSpec kOptions[] = {
+    {"--output-json", "FILE", "write the result (fitted vs paper coefficients, objectives) as JSON to FILE"},
+    {"--output-csv", "FILE", "write one CSV row per evaluation to FILE"},
+};
+
+}  // namespace
+
+const Command& study_command() {
+  static const Command command{
+      "study",
+      "fit the heuristic's coefficients with NLopt over a training sweep and validate them",
+      "study [--output-json FILE] [--output-csv FILE] <study.json>",
+      "Reads a study (docs/sweep-format.md: training and validation sweeps, the coefficients\n"
+      "to fit, the objective and the NLopt optimizer), runs the optimisation with progress\n"
+      "on stderr (evaluations done of maxeval, each new best), then evaluates the paper's and\n"
+      "the fitted coefficients on training and validation and prints them with NLopt's\n"
+      "result code. --output-csv writes every evaluation; --output-json the result.\n"
+      "Exit code 0 when some evaluation succeeded, 1 when none did, 2 for bad input.",
+      kOptions,
+      1,
+      run};
+  return command;
+}
+
+}  // namespace floatarm::server::cli

@@ -1,0 +1,46 @@
+#pragma once
+// JSON <-> study::StudySpec and the study's results (docs/sweep-format.md):
+//   {"training": <sweep>, "validation": <sweep>,
+//    "coefficients": {"a0": {"lower", "upper", "start"}, ...}
+//                    | [{"name": "a0", "lower", "upper", "start"}, ...],
+//    "objective": {"error", "statistic", "num_updates_weight_m", "energy_weight_m_per_J",
+//                  "servos_weight_m", "failed_point_error_m"},
+//    "optimizer": {"algorithm", "maxeval", "maxtime_s", "ftol_rel", "xtol_rel",
+//                  "local_algorithm", "local_stopping", "polish", "polish_stopping",
+//                  "seed", "population", "failed_objective"}}
+// Absent members take the structs' defaults. Unknown fields are rejected and
+// every error names its full path (`optimizer.algorithm`, `training.axes`).
+#include "floatarm/server/codec/json.hpp"
+#include "floatarm/study/study.hpp"
+
+namespace floatarm::server::codec {
+
+// A study document as `floatarm study` reads it: the study plus "threads"
+// (sweep workers per evaluation, 0 = one per core).
+struct StudyDocument {
+  study::StudySpec study;
+  unsigned threads = 0;
+};
+
+// Decodes and validates (study::validate).
+study::StudySpec study_from_json(const Json& study);
+Json study_to_json(const study::StudySpec& study);
+
+StudyDocument study_document_from_json(const Json& document);
+Json study_document_to_json(const StudyDocument& document);
+
+study::OptimizerSpec optimizer_from_json(const Json& optimizer, const std::string& path = "optimizer");
+Json optimizer_to_json(const study::OptimizerSpec& optimizer);
+study::ObjectiveSpec objective_from_json(const Json& objective, const std::string& path = "objective");
+Json objective_to_json(const study::ObjectiveSpec& objective);
+std::vector<study::CoefficientSpec> coefficient_specs_from_json(const Json& coefficients,
+                                                                const std::string& path = "coefficients");
+Json coefficient_specs_to_json(const std::vector<study::CoefficientSpec>& coefficients);
+
+Json objective_value_to_json(const study::ObjectiveValue& value);
+Json evaluation_to_json(const study::EvaluationRecord& record, const std::vector<study::Coefficient>& names);
+// The result: fitted vs paper coefficients, the NLopt result code, the
+// objective and its components on training and validation.
+Json study_result_to_json(const study::StudyResult& result);
+
+}  // namespace floatarm::server::codec

@@ -1,0 +1,41 @@
+#pragma once
+// JSON <-> study::SweepSpec (docs/sweep-format.md):
+//   {"base": <scenario>, "axes": {"mass_ratios": <values>, "targets": <targets>,
+//    "schedules": [<schedule>...], "fields": [{"path": .., "values": <values>}]},
+//    "combination": "product" | "zip", "max_points": N}
+// <values>: [v, ...] | {"from", "to", "step"} | {"from", "to", "count", "log"}.
+// Unknown fields are rejected; every error is a core::SpecError naming the
+// full field path (`axes.mass_ratios.step: must be > 0`). Decoding validates
+// the sweep (study::point_count), so an oversized sweep is refused here.
+#include <cstdint>
+#include <string>
+
+#include "floatarm/server/codec/json.hpp"
+#include "floatarm/study/sweep_spec.hpp"
+#include "floatarm/study/values.hpp"
+
+namespace floatarm::server::codec {
+
+// A sweep document as `floatarm sweep` reads it: the sweep plus "threads"
+// (0 = one per core).
+struct SweepDocument {
+  study::SweepSpec sweep;
+  unsigned threads = 0;
+};
+
+study::Values values_from_json(const Json& values, const std::string& path);
+Json values_to_json(const study::Values& values);
+
+// Decodes and validates one sweep; `path` prefixes every error ("training").
+study::SweepSpec sweep_from_json(const Json& sweep, const std::string& path = "");
+Json sweep_to_json(const study::SweepSpec& sweep);
+
+// The sweep plus "threads".
+SweepDocument sweep_document_from_json(const Json& document);
+Json sweep_document_to_json(const SweepDocument& document);
+
+// A non-negative integer no larger than `max` (2.0 is not an integer).
+std::uint64_t read_unsigned(const Json& value, const std::string& path,
+                            std::uint64_t max = (std::uint64_t{1} << 53));
+
+}  // namespace floatarm::server::codec

@@ -1,0 +1,318 @@
+#include "floatarm/server/codec/json_study.hpp"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "floatarm/core/spec_error.hpp"
+#include "floatarm/server/codec/json_reader.hpp"
+#include "floatarm/server/codec/json_schedule.hpp"
+#include "floatarm/server/codec/json_sweep.hpp"
+
+namespace floatarm::server::codec {
+namespace {
+
+constexpr study::Algorithm kAlgorithms[] = {
+    study::Algorithm::Bobyqa,  study::Algorithm::Cobyla,     study::Algorithm::Sbplx,
+    study::Algorithm::Newuoa,  study::Algorithm::NelderMead, study::Algorithm::Praxis,
+    study::Algorithm::DirectL, study::Algorithm::Crs2Lm,     study::Algorithm::Isres,
+    study::Algorithm::Esch,    study::Algorithm::Mlsl};
+
+study::Algorithm read_algorithm(const Json& value, const std::string& path) {
+  const std::string name = read_string(value, path);
+  if (const auto algorithm = study::algorithm_from_name(name)) return *algorithm;
+  std::string listed;
+  for (study::Algorithm a : kAlgorithms) {
+    listed += (listed.empty() ? "\"" : ", \"") + std::string(study::to_string(a)) + "\"";
+  }
+  throw core::SpecError(path, "must be one of " + listed + " (got \"" + name + "\")");
+}
+
+Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+void read_stopping_members(ObjectReader& reader, study::StoppingCriteria& stopping) {
+  reader.read_integer("maxeval", stopping.max_evaluations);
+  reader.read_number("maxtime_s", stopping.max_time_s);
+  reader.read_number("ftol_rel", stopping.ftol_rel);
+  reader.read_number("xtol_rel", stopping.xtol_rel);
+}
+
+void write_stopping_members(Json& out, const study::StoppingCriteria& stopping) {
+  out["maxeval"] = stopping.max_evaluations;
+  out["maxtime_s"] = stopping.max_time_s;
+  out["ftol_rel"] = stopping.ftol_rel;
+  out["xtol_rel"] = stopping.xtol_rel;
+}
+
+study::StoppingCriteria stopping_from_json(const Json& value, const std::string& path,
+                                           study::StoppingCriteria stopping) {
+  ObjectReader reader(value, path);
+  read_stopping_members(reader, stopping);
+  reader.finish();
+  return stopping;
+}
+
+Json stopping_to_json(const study::StoppingCriteria& stopping) {
+  Json out = Json::object();
+  write_stopping_members(out, stopping);
+  return out;
+}
+
+void read_coefficient_members(ObjectReader& reader, study::CoefficientSpec& spec) {
+  double v = 0.0;
+  if (reader.read_number("lower", v)) spec.lower = v;
+  if (reader.read_number("upper", v)) spec.upper = v;
+  if (reader.read_number("start", v)) spec.start = v;
+}
+
+study::Coefficient coefficient_named(const std::string& name, const std::string& path) {
+  if (const auto c = study::coefficient_from_name(name)) return *c;
+  std::string listed;
+  for (study::Coefficient c : study::kAllCoefficients) {
+    listed += (listed.empty() ? "\"" : ", \"") + std::string(study::to_string(c)) + "\"";
+  }
+  throw core::SpecError(path, "must be one of " + listed + " (got \"" + name + "\")");
+}
+
+void read_study_members(ObjectReader& reader, study::StudySpec& spec) {
+  spec.training = sweep_from_json(reader.require("training"), reader.path_of("training"));
+  if (const Json* v = reader.get("validation")) {
+    spec.validation = sweep_from_json(*v, reader.path_of("validation"));
+  }
+  if (const Json* c = reader.get("coefficients")) {
+    spec.coefficients = coefficient_specs_from_json(*c, reader.path_of("coefficients"));
+  }
+  if (const Json* o = reader.get("objective")) spec.objective = objective_from_json(*o, reader.path_of("objective"));
+  if (const Json* o = reader.get("optimizer")) spec.optimizer = optimizer_from_json(*o, reader.path_of("optimizer"));
+}
+
+Json report_to_json(const std::optional<study::ObjectiveReport>& report) {
+  if (!report) return nullptr;
+  Json out = Json::object();
+  Json coefficients = Json::object();
+  for (const study::CoefficientValue& c : report->coefficients) coefficients[std::string(study::to_string(c.name))] = c.value;
+  out["coefficients"] = std::move(coefficients);
+  out["failed"] = report->failed;
+  out["message"] = report->message;
+  out["objective"] = objective_value_to_json(report->value);
+  return out;
+}
+
+}  // namespace
+
+study::OptimizerSpec optimizer_from_json(const Json& value, const std::string& path) {
+  study::OptimizerSpec spec;
+  ObjectReader reader(value, path);
+  if (const Json* a = reader.get("algorithm")) spec.algorithm = read_algorithm(*a, reader.path_of("algorithm"));
+  read_stopping_members(reader, spec.stopping);
+  if (const Json* a = reader.get("local_algorithm")) {
+    spec.local_algorithm = read_algorithm(*a, reader.path_of("local_algorithm"));
+  }
+  if (const Json* s = reader.get("local_stopping")) {
+    spec.local_stopping = stopping_from_json(*s, reader.path_of("local_stopping"), spec.local_stopping);
+  }
+  if (const Json* p = reader.get("polish"); p && !p->is_null()) {
+    spec.polish = read_algorithm(*p, reader.path_of("polish"));
+  }
+  if (const Json* s = reader.get("polish_stopping")) {
+    spec.polish_stopping = stopping_from_json(*s, reader.path_of("polish_stopping"), spec.polish_stopping);
+  }
+  if (const Json* s = reader.get("seed")) spec.seed = read_unsigned(*s, reader.path_of("seed"));
+  if (const Json* p = reader.get("population")) {
+    spec.population = static_cast<unsigned>(read_unsigned(*p, reader.path_of("population"), 1u << 30));
+  }
+  reader.read_number("failed_objective", spec.failed_objective);
+  reader.finish();
+  return spec;
+}
+
+Json optimizer_to_json(const study::OptimizerSpec& spec) {
+  Json out = Json::object();
+  out["algorithm"] = std::string(study::to_string(spec.algorithm));
+  write_stopping_members(out, spec.stopping);
+  out["local_algorithm"] = std::string(study::to_string(spec.local_algorithm));
+  out["local_stopping"] = stopping_to_json(spec.local_stopping);
+  out["polish"] = spec.polish ? Json(std::string(study::to_string(*spec.polish))) : Json(nullptr);
+  out["polish_stopping"] = stopping_to_json(spec.polish_stopping);
+  out["seed"] = spec.seed;
+  out["population"] = spec.population;
+  out["failed_objective"] = spec.failed_objective;
+  return out;
+}
+
+study::ObjectiveSpec objective_from_json(const Json& value, const std::string& path) {
+  study::ObjectiveSpec spec;
+  ObjectReader reader(value, path);
+  if (const Json* e = reader.get("error")) {
+    spec.error = read_enum<study::ErrorMeasure>(*e, reader.path_of("error"),
+                                                {{"first_movement", study::ErrorMeasure::FirstMovement},
+                                                 {"final", study::ErrorMeasure::Final}});
+  }
+  if (const Json* s = reader.get("statistic")) {
+    spec.statistic = read_enum<study::Statistic>(
+        *s, reader.path_of("statistic"),
+        {{"mean", study::Statistic::Mean}, {"p90", study::Statistic::P90}, {"max", study::Statistic::Max}});
+  }
+  reader.read_number("num_updates_weight_m", spec.num_updates_weight_m);
+  reader.read_number("energy_weight_m_per_J", spec.energy_weight_m_per_J);
+  reader.read_number("servos_weight_m", spec.servos_weight_m);
+  reader.read_number("failed_point_error_m", spec.failed_point_error_m);
+  reader.finish();
+  study::validate(spec, path);
+  return spec;
+}
+
+Json objective_to_json(const study::ObjectiveSpec& spec) {
+  Json out = Json::object();
+  out["error"] = study::to_string(spec.error);
+  out["statistic"] = study::to_string(spec.statistic);
+  out["num_updates_weight_m"] = spec.num_updates_weight_m;
+  out["energy_weight_m_per_J"] = spec.energy_weight_m_per_J;
+  out["servos_weight_m"] = spec.servos_weight_m;
+  out["failed_point_error_m"] = spec.failed_point_error_m;
+  return out;
+}
+
+std::vector<study::CoefficientSpec> coefficient_specs_from_json(const Json& value, const std::string& path) {
+  std::vector<study::CoefficientSpec> specs;
+  if (value.is_object()) {
+    for (const auto& [name, body] : value.items()) {
+      const std::string at = member_path(path, name);
+      study::CoefficientSpec spec;
+      spec.name = coefficient_named(name, at);
+      ObjectReader reader(body, at);
+      read_coefficient_members(reader, spec);
+      reader.finish();
+      specs.push_back(spec);
+    }
+    return specs;
+  }
+  const Json& array = read_array(value, path);
+  for (std::size_t i = 0; i < array.size(); ++i) {
+    ObjectReader reader(array[i], element_path(path, i));
+    study::CoefficientSpec spec;
+    spec.name = coefficient_named(read_string(reader.require("name"), reader.path_of("name")), reader.path_of("name"));
+    read_coefficient_members(reader, spec);
+    reader.finish();
+    specs.push_back(spec);
+  }
+  return specs;
+}
+
+Json coefficient_specs_to_json(const std::vector<study::CoefficientSpec>& specs) {
+  Json out = Json::object();
+  for (const study::CoefficientSpec& spec : specs) {
+    Json body = Json::object();
+    if (spec.lower) body["lower"] = *spec.lower;
+    if (spec.upper) body["upper"] = *spec.upper;
+    if (spec.start) body["start"] = *spec.start;
+    out[std::string(study::to_string(spec.name))] = std::move(body);
+  }
+  return out;
+}
+
+study::StudySpec study_from_json(const Json& value) {
+  study::StudySpec spec;
+  ObjectReader reader(value, "");
+  read_study_members(reader, spec);
+  reader.finish();
+  study::validate(spec);
+  return spec;
+}
+
+Json study_to_json(const study::StudySpec& spec) {
+  Json out = Json::object();
+  out["training"] = sweep_to_json(spec.training);
+  if (spec.validation) out["validation"] = sweep_to_json(*spec.validation);
+  out["coefficients"] = coefficient_specs_to_json(spec.coefficients);
+  out["objective"] = objective_to_json(spec.objective);
+  out["optimizer"] = optimizer_to_json(spec.optimizer);
+  return out;
+}
+
+StudyDocument study_document_from_json(const Json& value) {
+  StudyDocument document;
+  ObjectReader reader(value, "");
+  read_study_members(reader, document.study);
+  if (const Json* t = reader.get("threads")) {
+    document.threads = static_cast<unsigned>(read_unsigned(*t, "threads", 4096));
+  }
+  reader.finish();
+  study::validate(document.study);
+  return document;
+}
+
+Json study_document_to_json(const StudyDocument& document) {
+  Json out = study_to_json(document.study);
+  out["threads"] = document.threads;
+  return out;
+}
+
+Json objective_value_to_json(const study::ObjectiveValue& value) {
+  Json out = Json::object();
+  out["value"] = number_or_null(value.value);
+  const study::ObjectiveComponents& c = value.components;
+  Json components = Json::object();
+  components["error_m"] = number_or_null(c.error_m);
+  components["mean_num_updates"] = number_or_null(c.mean_num_updates);
+  components["mean_energy_J"] = number_or_null(c.mean_energy_J);
+  components["mean_servos"] = number_or_null(c.mean_servos);
+  components["points"] = c.points;
+  components["failed_points"] = c.failed_points;
+  components["unfinished_points"] = c.unfinished_points;
+  components["reached_points"] = c.reached_points;
+  out["components"] = std::move(components);
+  return out;
+}
+
+Json evaluation_to_json(const study::EvaluationRecord& record, const std::vector<study::Coefficient>& names) {
+  Json out = Json::object();
+  out["index"] = record.index;
+  out["phase"] = record.phase;
+  Json coefficients = Json::object();
+  for (std::size_t i = 0; i < names.size() && i < record.coefficients.size(); ++i) {
+    coefficients[std::string(study::to_string(names[i]))] = record.coefficients[i];
+  }
+  out["coefficients"] = std::move(coefficients);
+  out["objective"] = objective_value_to_json({record.objective, record.components});
+  out["wall_time_s"] = record.wall_time_s;
+  out["failed"] = record.failed;
+  out["message"] = record.message;
+  return out;
+}
+
+Json study_result_to_json(const study::StudyResult& r) {
+  Json out = Json::object();
+  out["result"] = std::string(study::to_string(r.result));
+  out["polish_result"] = r.polish_result ? Json(std::string(study::to_string(*r.polish_result))) : Json(nullptr);
+  out["message"] = r.message;
+  out["cancelled"] = r.cancelled;
+  Json coefficients = Json::array();
+  for (std::size_t i = 0; i < r.names.size(); ++i) {
+    Json c = Json::object();
+    c["name"] = std::string(study::to_string(r.names[i]));
+    c["paper"] = study::paper_value(r.names[i]);
+    c["start"] = i < r.start.size() ? Json(r.start[i]) : Json(nullptr);
+    c["fitted"] = i < r.fitted.size() ? Json(r.fitted[i]) : Json(nullptr);
+    coefficients.push_back(std::move(c));
+  }
+  out["coefficients"] = std::move(coefficients);
+  out["fitted_coefficients"] = coefficients_to_json(r.fitted_coefficients);
+  out["best"] = r.best ? evaluation_to_json(*r.best, r.names) : Json(nullptr);
+  out["evaluations"] = r.evaluations;
+  out["failed_evaluations"] = r.failed_evaluations;
+  out["replayed"] = r.replayed;
+  out["discarded"] = r.discarded;
+  out["wall_time_s"] = r.wall_time_s;
+  Json training = Json::object();
+  training["paper"] = report_to_json(r.paper_training);
+  training["fitted"] = report_to_json(r.fitted_training);
+  out["training"] = std::move(training);
+  Json validation = Json::object();
+  validation["paper"] = report_to_json(r.paper_validation);
+  validation["fitted"] = report_to_json(r.fitted_validation);
+  out["validation"] = std::move(validation);
+  return out;
+}
+
+}  // namespace floatarm::server::codec

@@ -1,0 +1,128 @@
+// The study codec: round trips, bad specs with their exact field paths, the
+// examples, and a tiny end-to-end study through the codec.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "floatarm/core/spec_error.hpp"
+#include "floatarm/server/codec/json_study.hpp"
+#include "floatarm/server/codec/json_sweep.hpp"
+#include "floatarm/server/codec/json_text.hpp"
+
+namespace floatarm::server::codec {
+namespace {
+
+std::string error_field(const std::string& text) {
+  try {
+    study_document_from_json(parse_json(text));
+  } catch (const core::SpecError& e) {
+    return e.field();
+  }
+  return "<no error>";
+}
+
+Json read_example(const std::string& name) {
+  std::ifstream in(std::string(FLOATARM_EXAMPLES_DIR) + "/" + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_json(text.str());
+}
+
+constexpr const char* kTiny = R"({
+  "training": {"base": {"movement_time_s": 5, "servoing": {"max_servos": 0}}, "axes": {"targets": [[1, 1], [-1, 2]]}},
+  "validation": {"base": {"movement_time_s": 5, "servoing": {"max_servos": 0}}, "axes": {"targets": [[0.5, 1.5]]}},
+  "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
+  "optimizer": {"algorithm": "BOBYQA", "maxeval": 3},
+  "threads": 2})";
+
+TEST(JsonStudy, DefaultsFromTheStructs) {
+  const StudyDocument d = study_document_from_json(parse_json(R"({"training": {}})"));
+  const study::OptimizerSpec defaults;
+  EXPECT_EQ(d.study.optimizer.algorithm, defaults.algorithm);
+  EXPECT_EQ(d.study.optimizer.stopping.max_evaluations, defaults.stopping.max_evaluations);
+  EXPECT_EQ(d.study.optimizer.local_stopping.xtol_rel, defaults.local_stopping.xtol_rel);
+  EXPECT_TRUE(d.study.coefficients.empty());
+  EXPECT_FALSE(d.study.validation.has_value());
+}
+
+TEST(JsonStudy, RoundTripOfARepresentativeSpec) {
+  const StudyDocument d = study_document_from_json(parse_json(R"({
+    "training": {"axes": {"mass_ratios": [3, 25]}},
+    "validation": {"axes": {"mass_ratios": [4], "targets": [[0.5, 0.5]]}},
+    "coefficients": [{"name": "a0", "lower": 40, "upper": 70, "start": 55}, {"name": "k0"}],
+    "objective": {"error": "final", "statistic": "p90", "servos_weight_m": 0.01},
+    "optimizer": {"algorithm": "MLSL", "local_algorithm": "COBYLA", "maxeval": 50, "maxtime_s": 60,
+                  "ftol_rel": 1e-6, "xtol_rel": 1e-3, "seed": 7, "population": 4,
+                  "local_stopping": {"maxeval": 10}, "polish": "SBPLX"},
+    "threads": 1})"));
+  EXPECT_EQ(d.study.optimizer.algorithm, study::Algorithm::Mlsl);
+  EXPECT_EQ(d.study.optimizer.local_algorithm, study::Algorithm::Cobyla);
+  EXPECT_EQ(d.study.optimizer.local_stopping.max_evaluations, 10);
+  EXPECT_EQ(d.study.optimizer.seed, 7u);
+  ASSERT_EQ(d.study.coefficients.size(), 2u);
+  EXPECT_EQ(d.study.coefficients[1].name, study::Coefficient::K0);
+  EXPECT_FALSE(d.study.coefficients[1].lower.has_value());
+  EXPECT_EQ(d.study.objective.statistic, study::Statistic::P90);
+  const Json encoded = study_document_to_json(d);
+  EXPECT_EQ(format_json(study_document_to_json(study_document_from_json(encoded))), format_json(encoded));
+}
+
+TEST(JsonStudy, BadSpecsNameTheirField) {
+  EXPECT_EQ(error_field(R"({})"), "training");
+  EXPECT_EQ(error_field(R"({"training": {}, "bogus": 1})"), "bogus");
+  EXPECT_EQ(error_field(R"({"training": {"axes": {"bogus": []}}})"), "training.axes.bogus");
+  EXPECT_EQ(error_field(R"({"training": {}, "validation": {"axes": {"mass_ratios": {"from": 1, "to": 2, "step": 0}}}})"),
+            "validation.axes.mass_ratios.step");
+  EXPECT_EQ(error_field(R"({"training": {"axes": {"mass_ratios": {"from": 1, "to": 1e9, "step": 1}}}})"),
+            "training.axes");
+  EXPECT_EQ(error_field(R"({"training": {"axes": {"fields": [{"path": "nope", "values": [1]}]}}})"),
+            "training.axes.fields[0].path");
+  EXPECT_EQ(error_field(R"({"training": {}, "optimizer": {"algorithm": "SIMPLEX"}})"), "optimizer.algorithm");
+  EXPECT_EQ(error_field(R"({"training": {}, "optimizer": {"local_algorithm": 3}})"), "optimizer.local_algorithm");
+  EXPECT_EQ(error_field(R"({"training": {}, "optimizer": {"maxeval": "200"}})"), "optimizer.maxeval");
+  EXPECT_EQ(error_field(R"({"training": {}, "optimizer": {"polish_stopping": {"bogus": 1}}})"),
+            "optimizer.polish_stopping.bogus");
+  EXPECT_EQ(error_field(R"({"training": {}, "objective": {"statistic": "median"}})"), "objective.statistic");
+  EXPECT_EQ(error_field(R"({"training": {}, "objective": {"servos_weight_m": -1}})"), "objective.servos_weight_m");
+  EXPECT_EQ(error_field(R"({"training": {}, "coefficients": {"zz": {}}})"), "coefficients.zz");
+  EXPECT_EQ(error_field(R"({"training": {}, "coefficients": {"a0": {"lower": "1"}}})"), "coefficients.a0.lower");
+  EXPECT_EQ(error_field(R"({"training": {}, "coefficients": {"a0": {"bogus": 1}}})"), "coefficients.a0.bogus");
+  EXPECT_EQ(error_field(R"({"training": {}, "coefficients": [{"lower": 1}]})"), "coefficients[0].name");
+  EXPECT_EQ(error_field(R"({"training": {}, "coefficients": 3})"), "coefficients");
+}
+
+TEST(JsonStudy, ExamplesDecode) {
+  for (const char* name : {"studies/default-study.json", "studies/tiny-study.json"}) {
+    SCOPED_TRACE(name);
+    const StudyDocument d = study_document_from_json(read_example(name));
+    EXPECT_FALSE(d.study.coefficients.empty());
+  }
+  const StudyDocument d = study_document_from_json(read_example("studies/default-study.json"));
+  EXPECT_EQ(study::point_count(d.study.training), 6u * 25);
+  EXPECT_EQ(study::point_count(*d.study.validation), 3u * 16);
+  EXPECT_EQ(d.study.optimizer.stopping.max_evaluations, 200);
+  for (const char* name : {"sweeps/table-2-rm3.json", "sweeps/table-1-rm25.json"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(study::point_count(sweep_document_from_json(read_example(name)).sweep), 25u);
+  }
+}
+
+TEST(JsonStudy, TinyEndToEndStudy) {
+  const StudyDocument d = study_document_from_json(parse_json(kTiny));
+  study::StudyOptions options;
+  options.threads = d.threads;
+  const study::StudyResult result = study::run_study(d.study, options);
+  EXPECT_GT(result.evaluations, 0u);
+  ASSERT_TRUE(result.best.has_value());
+  ASSERT_TRUE(result.fitted_validation.has_value());
+  const Json out = study_result_to_json(result);
+  EXPECT_EQ(out["coefficients"].size(), 2u);
+  EXPECT_EQ(out["coefficients"][0]["name"], "a0");
+  EXPECT_TRUE(out["validation"]["fitted"].is_object());
+  EXPECT_FALSE(format_json(out).empty());
+}
+
+}  // namespace
+}  // namespace floatarm::server::codec
