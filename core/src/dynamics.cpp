@@ -3,10 +3,14 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
+#include "articulated_body.hpp"
+#include "articulated_body_planar.hpp"
+#include "dynamics_internal.hpp"
 #include "planar_algebra.hpp"
-#include "small_cholesky.hpp"
 #include "rigid_body_algorithms.hpp"
+#include "small_cholesky.hpp"
 #include "spatial_algebra.hpp"
 
 namespace floatarm::core {
@@ -16,6 +20,9 @@ struct WorkspaceData {
   explicit WorkspaceData(const RobotModel& model) : spatial(model), planar(model) {}
   AlgorithmData<SpatialAlgebra> spatial;
   AlgorithmData<PlanarAlgebra> planar;
+  // ABA scratch for any number of links (kMaxLinks): no allocation per call.
+  ArticulatedBodies<SpatialAlgebra, kMaxLinks> spatial_bodies;
+  PlanarArticulatedBodies<kMaxLinks> planar_bodies;
 };
 }  // namespace detail
 
@@ -35,17 +42,17 @@ Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 namespace {
 
 // Sizes are checked once at each entry, never in the recursions (Pinocchio's habit).
-void check_sizes(const RobotModel& model, const Workspace& ws, const Eigen::Ref<const VecX>& q,
-                 const Eigen::Ref<const VecX>* v) {
+[[noreturn]] void size_error(const char* what, int expected, Eigen::Index got) {
+  const std::string unit = what[0] == 'q' ? " coordinates" : what[0] == 'v' ? " velocities" : " values";
+  throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) + unit +
+                              ", got " + std::to_string(got));
+}
+
+inline void check_sizes(const RobotModel& model, const Workspace& ws, const Eigen::Ref<const VecX>& q,
+                        const Eigen::Ref<const VecX>* v) {
   if (ws.nv() != model.nv()) throw std::invalid_argument("workspace was made for another model");
-  if (q.size() != model.nq()) {
-    throw std::invalid_argument("q: expected " + std::to_string(model.nq()) + " coordinates, got " +
-                                std::to_string(q.size()));
-  }
-  if (v != nullptr && v->size() != model.nv()) {
-    throw std::invalid_argument("v: expected " + std::to_string(model.nv()) + " velocities, got " +
-                                std::to_string(v->size()));
-  }
+  if (q.size() != model.nq()) size_error("q", model.nq(), q.size());
+  if (v != nullptr && v->size() != model.nv()) size_error("v", model.nv(), v->size());
 }
 
 bool use_planar(const RobotModel& model, Algebra algebra) {
@@ -97,14 +104,45 @@ const VecX& inverse_dynamics(const RobotModel& model, Workspace& ws, const Eigen
   return ws.generalized_force;
 }
 
-const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
-                             const Eigen::Ref<const VecX>& v,
-                             const Eigen::Ref<const VecX>& joint_torque, Algebra algebra) {
-  check_sizes(model, ws, q, &v);
-  if (joint_torque.size() != model.num_links()) {
-    throw std::invalid_argument("joint_torque: expected " + std::to_string(model.num_links()) +
-                                " values, got " + std::to_string(joint_torque.size()));
+namespace {
+
+using detail::AlgorithmData;
+using detail::PlanarAlgebra;
+
+// Planar ABA with the number of links fixed at compile time where it is small
+// (the loops unroll and the scratch stays on the stack, mostly in registers),
+// at run time otherwise.
+template <int kLinks>
+bool planar_fixed(const AlgorithmData<PlanarAlgebra>& d, const double* q, const double* v,
+                  const double* tau, double* vdot) {
+  detail::PlanarArticulatedBodies<kLinks> bodies;
+  return detail::planar_articulated_body_forward_dynamics<kLinks>(d, kLinks, bodies.data(), q, v,
+                                                                  tau, vdot);
+}
+
+bool articulated_body(const RobotModel& model, Workspace& ws, Algebra algebra, const double* q,
+                      const double* v, const double* tau, double* vdot) {
+  detail::WorkspaceData& data = ws.data();
+  const int n = model.num_links();
+  if (use_planar(model, algebra)) {
+    switch (n) {
+      case 1: return planar_fixed<1>(data.planar, q, v, tau, vdot);
+      case 2: return planar_fixed<2>(data.planar, q, v, tau, vdot);
+      case 3: return planar_fixed<3>(data.planar, q, v, tau, vdot);
+      case 4: return planar_fixed<4>(data.planar, q, v, tau, vdot);
+      default:
+        return detail::planar_articulated_body_forward_dynamics<0>(
+            data.planar, n, data.planar_bodies.data(), q, v, tau, vdot);
+    }
   }
+  return detail::articulated_body_forward_dynamics<detail::SpatialAlgebra, 0>(
+      data.spatial, n, data.spatial_bodies, q, v, tau, vdot);
+}
+
+// v̇ = M⁻¹ (τ − N) by CRBA, RNEA and a Cholesky factorisation (the method before ABA).
+void composite_rigid_body(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
+                          const Eigen::Ref<const VecX>& v,
+                          const Eigen::Ref<const VecX>& joint_torque, Algebra algebra) {
   with_algebra(model, ws, algebra, [&](auto& d) {
     detail::update_kinematics(model, d, q);
     detail::inverse_dynamics(model, d, v, nullptr, ws.bias);
@@ -119,6 +157,50 @@ const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen
   if (!detail::cholesky_solve_in_place(ws.factor, ws.acceleration)) {
     ws.acceleration.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
+}
+
+inline void check_torque_size(const RobotModel& model, const Eigen::Ref<const VecX>& joint_torque) {
+  if (joint_torque.size() != model.num_links()) {
+    size_error("joint_torque", model.num_links(), joint_torque.size());
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
+                             const Eigen::Ref<const VecX>& v,
+                             const Eigen::Ref<const VecX>& joint_torque, Algebra algebra,
+                             ForwardDynamicsMethod method) {
+  check_sizes(model, ws, q, &v);
+  check_torque_size(model, joint_torque);
+  if (method == ForwardDynamicsMethod::CompositeRigidBody) {
+    composite_rigid_body(model, ws, q, v, joint_torque, algebra);
+  } else {
+    articulated_body(model, ws, algebra, q.data(), v.data(), joint_torque.data(),
+                     ws.acceleration.data());
+  }
+  return ws.acceleration;
+}
+
+bool forward_dynamics_unchecked(const RobotModel& model, Workspace& ws, const double* q,
+                                const double* v, const double* joint_torque, double* vdot) {
+  return articulated_body(model, ws, Algebra::Automatic, q, v, joint_torque, vdot);
+}
+
+}  // namespace detail
+
+// ABA: Featherstone (2008), ch. 7 and 9.3; see articulated_body.hpp. M and N
+// are not formed (ws.mass_matrix and ws.bias keep what they held). A failure
+// leaves NaN in v̇ (see dynamics.hpp).
+const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
+                             const Eigen::Ref<const VecX>& v,
+                             const Eigen::Ref<const VecX>& joint_torque, Algebra algebra) {
+  check_sizes(model, ws, q, &v);
+  check_torque_size(model, joint_torque);
+  articulated_body(model, ws, algebra, q.data(), v.data(), joint_torque.data(),
+                   ws.acceleration.data());
   return ws.acceleration;
 }
 
@@ -130,7 +212,8 @@ double kinetic_energy(const RobotModel& model, Workspace& ws, const Eigen::Ref<c
   detail::update_kinematics(model, d, q);
   detail::update_velocities(model, d, v);
   double energy = 0.0;
-  for (std::size_t k = 0; k < d.v.size(); ++k) {
+  const auto bodies = static_cast<std::size_t>(model.num_links() + 1);
+  for (std::size_t k = 0; k < bodies; ++k) {
     energy += 0.5 * d.v[k].dot(detail::SpatialAlgebra::multiply(d.inertia[k], d.v[k]));
   }
   return energy;
@@ -144,7 +227,8 @@ Momentum momentum(const RobotModel& model, Workspace& ws, const Eigen::Ref<const
   detail::update_velocities(model, d, v);
   Momentum total;
   Pose world = base_pose(model, q);
-  for (std::size_t k = 0; k < d.v.size(); ++k) {
+  const auto bodies = static_cast<std::size_t>(model.num_links() + 1);
+  for (std::size_t k = 0; k < bodies; ++k) {
     if (k > 0) {  // world pose of body k from its parent's: R_k = R_p Eᵀ, p_k = p_p + R_p r
       world.position += world.rotation * d.X[k].r;
       world.rotation = world.rotation * d.X[k].E.transpose();

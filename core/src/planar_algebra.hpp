@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "floatarm/core/robot_model.hpp"
+#include "sincos.hpp"
 
 namespace floatarm::core::detail {
 
@@ -47,22 +48,44 @@ struct PlanarAlgebra {
                    body.inertia_kgm2(2, 2) + body.mass_kg * c.squaredNorm()};
   }
 
-  static Transform joint_transform(const LinkSpec& link, double q_i) {
+  // What joint_transform needs of a link, read once from the model (the
+  // Workspace holds it): no LinkSpec lookups in the recursions.
+  struct Joint {
+    bool revolute = true;
+    double axis_z = 1.0;          // revolute: the axis is ±e_z
+    double cos_o = 1.0;           // origin rotation about z: (cos, sin) = (R00, R10)
+    double sin_o = 0.0;
+    Vec2 r_o = Vec2::Zero();      // origin position in the parent
+    Vec2 slide = Vec2::Zero();    // prismatic: the axis in parent coordinates, O·axis
+    Motion S = Motion::Zero();    // motion subspace in child coordinates
+  };
+
+  static Joint joint_constants(const LinkSpec& link) {
     // Planar validation guarantees origin rotations about z and axes along ±z or in-plane,
-    // so the origin's angle is read off its rotation: (cos, sin) = (R00, R10).
-    const double c_o = link.origin.rotation(0, 0), s_o = link.origin.rotation(1, 0);
+    // so the origin's angle is read off its rotation.
+    Joint j;
+    j.revolute = link.joint == JointType::Revolute;
+    j.axis_z = link.axis.z();
+    j.cos_o = link.origin.rotation(0, 0);
+    j.sin_o = link.origin.rotation(1, 0);
+    j.r_o = link.origin.position.head<2>();
+    const Vec2 axis = link.axis.head<2>();
+    j.slide = Vec2(j.cos_o * axis.x() - j.sin_o * axis.y(), j.sin_o * axis.x() + j.cos_o * axis.y());
+    j.S = joint_subspace(link);
+    return j;
+  }
+
+  static Transform joint_transform(const Joint& j, double q_i) {
     Transform X;
-    X.r = link.origin.position.head<2>();
-    if (link.joint == JointType::Revolute) {
-      const double angle = link.axis.z() * q_i;  // axis is ±e_z
-      const double c = std::cos(angle), s = std::sin(angle);
-      X.cos_a = c_o * c - s_o * s;  // cos(origin + angle)
-      X.sin_a = s_o * c + c_o * s;
+    X.r = j.r_o;
+    if (j.revolute) {
+      const SinCos angle = sincos(j.axis_z * q_i);
+      X.cos_a = j.cos_o * angle.cos - j.sin_o * angle.sin;  // cos(origin + angle)
+      X.sin_a = j.sin_o * angle.cos + j.cos_o * angle.sin;
     } else {
-      const Vec2 axis = link.axis.head<2>();
-      X.cos_a = c_o;
-      X.sin_a = s_o;
-      X.r += q_i * Vec2(c_o * axis.x() - s_o * axis.y(), s_o * axis.x() + c_o * axis.y());
+      X.cos_a = j.cos_o;
+      X.sin_a = j.sin_o;
+      X.r += q_i * j.slide;
     }
     return X;
   }
@@ -116,7 +139,8 @@ struct PlanarAlgebra {
   static double dot(const Motion& s, const Force& f) { return s.dot(f); }
 
   static void base_subspace(const RobotModel&, const Eigen::Ref<const VecX>& q, BaseSubspace& S) {
-    const double c = std::cos(q(2)), s = std::sin(q(2));
+    const SinCos angle = sincos(q(2));
+    const double c = angle.cos, s = angle.sin;
     S.setZero(3, 3);
     S(1, 0) = c;   // Ṙ_x in base coordinates: Rᵀ e_x = (c, −s)
     S(2, 0) = -s;

@@ -8,7 +8,8 @@
 // (body twist = S_B v_B) and the bias c_B = (d/dt S_B) v_B. No gravity and no
 // external forces act (paper §2: "we assume no gravity").
 
-#include <vector>
+#include <array>
+#include <cstddef>
 
 #include "floatarm/core/robot_model.hpp"
 
@@ -20,31 +21,35 @@ struct AlgorithmData {
   using Force = typename A::Force;
   using Inertia = typename A::Inertia;
   using Transform = typename A::Transform;
+  static constexpr std::size_t kBodies = kMaxLinks + 1;
 
-  explicit AlgorithmData(const RobotModel& model) {
-    const std::size_t bodies = static_cast<std::size_t>(model.num_links() + 1);
-    X.resize(bodies);
-    S.resize(bodies, Motion::Zero());
-    inertia.resize(bodies);
-    composite.resize(bodies);
-    v.resize(bodies, Motion::Zero());
-    a.resize(bodies, Motion::Zero());
-    f.resize(bodies, Force::Zero());
+  explicit AlgorithmData(const RobotModel& model)
+      : planar_base(model.planar()), base_dofs(model.base_dofs()), base_coords(model.base_coords()) {
+    S.fill(Motion::Zero());
+    v.fill(Motion::Zero());
+    a.fill(Motion::Zero());
+    f.fill(Force::Zero());
     inertia[0] = A::body_inertia(model.base_body());
     for (int i = 0; i < model.num_links(); ++i) {
       const auto k = static_cast<std::size_t>(i + 1);
-      S[k] = A::joint_subspace(model.link(i));
+      joint[k] = A::joint_constants(model.link(i));
+      S[k] = joint[k].S;
       inertia[k] = A::body_inertia(model.link(i).body);
     }
   }
 
-  std::vector<Transform> X;        // [i] parent → body i (i ≥ 1), from q
-  std::vector<Motion> S;           // [i] joint motion subspace in body i coordinates (constant)
-  std::vector<Inertia> inertia;    // [i] body inertia about its frame origin (constant)
-  std::vector<Inertia> composite;  // [i] inertia of bodies i..n (CRBA)
-  std::vector<Motion> v, a;        // body twists and accelerations, body coordinates
-  std::vector<Force> f;            // net force transmitted into body i from its parent side
-  typename A::BaseSubspace S_B;    // base velocity map (kDim x base dofs)
+  // Fixed capacity (kMaxLinks + 1 bodies), so a workspace is one allocation; only
+  // the first num_links() + 1 entries are used.
+  bool planar_base;
+  int base_dofs, base_coords;
+  std::array<typename A::Joint, kBodies> joint;  // [i] link i−1's joint constants (i ≥ 1)
+  std::array<Transform, kBodies> X;        // [i] parent → body i (i ≥ 1), from q
+  std::array<Motion, kBodies> S;           // [i] joint motion subspace in body i coordinates (constant)
+  std::array<Inertia, kBodies> inertia;    // [i] body inertia about its frame origin (constant)
+  std::array<Inertia, kBodies> composite;  // [i] inertia of bodies i..n (CRBA)
+  std::array<Motion, kBodies> v, a;        // body twists and accelerations, body coordinates
+  std::array<Force, kBodies> f;            // net force transmitted into body i from its parent side
+  typename A::BaseSubspace S_B;            // base velocity map (kDim x base dofs)
 };
 
 // S_B v_B as a sum of fixed-size columns (a dynamic product would go through GEMV).
@@ -61,7 +66,8 @@ void update_kinematics(const RobotModel& model, AlgorithmData<A>& d, const Eigen
   A::base_subspace(model, q, d.S_B);
   const int first_joint = model.base_coords();
   for (int i = 0; i < model.num_links(); ++i) {
-    d.X[static_cast<std::size_t>(i + 1)] = A::joint_transform(model.link(i), q(first_joint + i));
+    const auto k = static_cast<std::size_t>(i + 1);
+    d.X[k] = A::joint_transform(d.joint[k], q(first_joint + i));
   }
 }
 

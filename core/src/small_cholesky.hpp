@@ -42,4 +42,35 @@ inline bool cholesky_solve_in_place(MatX& A, VecX& b) {
   return true;
 }
 
+// The same for a fixed size N (the base block of the articulated-body algorithm:
+// 3 planar, 6 spatial): loops with constant bounds, fully unrolled by the
+// compiler. A is read from its lower triangle and overwritten with L; b with x.
+template <int N>
+inline bool cholesky_solve_in_place(Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, 1>& b) {
+  for (int j = 0; j < N; ++j) {
+    double diagonal = A(j, j);
+    for (int k = 0; k < j; ++k) diagonal -= A(j, k) * A(j, k);
+    if (!(diagonal > 0.0)) return false;
+    const double l_jj = std::sqrt(diagonal);
+    A(j, j) = l_jj;
+    const double inverse = 1.0 / l_jj;
+    for (int i = j + 1; i < N; ++i) {
+      double sum = A(i, j);
+      for (int k = 0; k < j; ++k) sum -= A(i, k) * A(j, k);
+      A(i, j) = sum * inverse;
+    }
+  }
+  for (int i = 0; i < N; ++i) {  // L y = b
+    double sum = b(i);
+    for (int k = 0; k < i; ++k) sum -= A(i, k) * b(k);
+    b(i) = sum / A(i, i);
+  }
+  for (int i = N - 1; i >= 0; --i) {  // Lᵀ x = y
+    double sum = b(i);
+    for (int k = i + 1; k < N; ++k) sum -= A(k, i) * b(k);
+    b(i) = sum / A(i, i);
+  }
+  return true;
+}
+
 }  // namespace floatarm::core::detail
