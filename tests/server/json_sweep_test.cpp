@@ -1,7 +1,14 @@
 // The sweep codec: round trips, a catalogue of bad specs each with its exact
 // field path, and a tiny end-to-end run through the codec.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "floatarm/core/spec_error.hpp"
@@ -101,6 +108,71 @@ TEST(JsonSweep, TinyEndToEndRun) {
     EXPECT_FALSE(p.failed) << p.error;
     EXPECT_EQ(p.result.servos(), 0);
   }
+}
+
+// `floatarm sweep` and `floatarm study` as subprocesses.
+namespace fs = std::filesystem;
+
+std::string slurp_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int run_cli(const std::string& arguments, const fs::path& dir) {
+  const std::string command = std::string("'") + FLOATARM_CLI_PATH + "' " + arguments + " > '" +
+                              (dir / "stdout").string() + "' 2> '" + (dir / "stderr").string() + "'";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("floatarm_json_sweep_" + std::to_string(::getpid()) + "_" + name);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(JsonSweepCli, OversizedSweepIsRefusedWithExitTwo) {
+  const fs::path dir = scratch_dir("oversized");
+  std::ofstream(dir / "big.json") << R"({"axes": {"mass_ratios": {"from": 1, "to": 1e9, "step": 1}}})";
+  EXPECT_EQ(run_cli("sweep '" + (dir / "big.json").string() + "'", dir), 2);
+  EXPECT_NE(slurp_file(dir / "stderr").find("axes: "), std::string::npos) << slurp_file(dir / "stderr");
+  fs::remove_all(dir);
+}
+
+TEST(JsonSweepCli, TinySweepWritesCsvAndJson) {
+  const fs::path dir = scratch_dir("tiny");
+  std::ofstream(dir / "sweep.json") << R"({"base": {"movement_time_s": 5, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[1, 1], [-1, 2]]}})";
+  ASSERT_EQ(run_cli("sweep --threads 2 --output-csv '" + (dir / "p.csv").string() + "' --output-json '" +
+                        (dir / "p.json").string() + "' '" + (dir / "sweep.json").string() + "'",
+                    dir),
+            0)
+      << slurp_file(dir / "stderr");
+  const std::string csv = slurp_file(dir / "p.csv");
+  EXPECT_EQ(csv.rfind("index,mass_ratio,target_x_m", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  const Json out = parse_json(slurp_file(dir / "p.json"));
+  EXPECT_EQ(out["points"].size(), 2u);
+  EXPECT_EQ(out["aggregates"]["overall"]["points"], 2);
+  EXPECT_NE(slurp_file(dir / "stdout").find("points: 2 of 2 done"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(JsonSweepCli, TinyStudyRuns) {
+  const fs::path dir = scratch_dir("study");
+  ASSERT_EQ(run_cli("study --output-csv '" + (dir / "e.csv").string() + "' --output-json '" +
+                        (dir / "r.json").string() + "' '" + FLOATARM_EXAMPLES_DIR + "/studies/tiny-study.json'",
+                    dir),
+            0)
+      << slurp_file(dir / "stderr");
+  const Json out = parse_json(slurp_file(dir / "r.json"));
+  EXPECT_TRUE(out["result"].is_string());
+  EXPECT_TRUE(out["best"].is_object());
+  EXPECT_EQ(out["coefficients"].size(), 2u);
+  EXPECT_EQ(slurp_file(dir / "e.csv").rfind("index,phase,a0,a1,objective", 0), 0u);
+  fs::remove_all(dir);
 }
 
 }  // namespace
