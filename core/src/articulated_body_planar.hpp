@@ -26,14 +26,14 @@ namespace floatarm::core::detail {
 // Per-body scratch of one planar ABA call. Left uninitialised on purpose: every
 // field is written before it is read, and zeroing it would cost a tenth of a call.
 struct PlanarArticulatedBody {
-  double cos_a, sin_a, rx, ry;         // parent → body transform
-  double w, vx, vy;                    // twist
-  double c1, c2;                       // velocity-product acceleration (0, c1, c2)
+  double cos_a, sin_a, rx, ry;          // parent → body transform
+  double w, vx, vy;                     // twist
+  double c1, c2;                        // velocity-product acceleration (0, c1, c2)
   double I00, I01, I02, I11, I12, I22;  // articulated inertia (symmetric)
-  double p0, p1, p2;                   // articulated bias force
-  double U0, U1, U2;                   // I S
-  double inverse_D, u;                 // 1 / Sᵀ I S, τ − Sᵀ p
-  double a0, a1, a2;                   // acceleration
+  double p0, p1, p2;                    // articulated bias force
+  double U0, U1, U2;                    // I S
+  double inverse_D, u;                  // 1 / Sᵀ I S, τ − Sᵀ p
+  double a0, a1, a2;                    // acceleration
 };
 
 template <int kCapacity>
@@ -97,8 +97,8 @@ inline void add_to_parent(const PlanarArticulatedBody& b, double k00, double k01
 // The arrays must not overlap (__restrict: without it every store to `body`
 // or `vdot` would force the model constants and inputs to be reloaded).
 template <int kLinks>
-bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>& d,
-                                              int num_links, PlanarArticulatedBody* __restrict body,
+bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>& d, int num_links,
+                                              PlanarArticulatedBody* __restrict body,
                                               const double* __restrict q,
                                               const double* __restrict v,
                                               const double* __restrict tau,

@@ -139,6 +139,12 @@ bool articulated_body(const RobotModel& model, Workspace& ws, Algebra algebra, c
       data.spatial, n, data.spatial_bodies, q, v, tau, vdot);
 }
 
+template <int kLinks>
+bool planar_kernel(const RobotModel&, Workspace& ws, const double* q, const double* v,
+                   const double* tau, double* vdot) {
+  return planar_fixed<kLinks>(ws.data().planar, q, v, tau, vdot);
+}
+
 // v̇ = M⁻¹ (τ − N) by CRBA, RNEA and a Cholesky factorisation (the method before ABA).
 void composite_rigid_body(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
                           const Eigen::Ref<const VecX>& v,
@@ -184,9 +190,18 @@ const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen
   return ws.acceleration;
 }
 
-bool forward_dynamics_unchecked(const RobotModel& model, Workspace& ws, const double* q,
-                                const double* v, const double* joint_torque, double* vdot) {
-  return articulated_body(model, ws, Algebra::Automatic, q, v, joint_torque, vdot);
+ForwardDynamicsKernel forward_dynamics_kernel(const RobotModel& model) {
+  if (model.planar()) {
+    switch (model.num_links()) {
+      case 1: return planar_kernel<1>;
+      case 2: return planar_kernel<2>;
+      case 3: return planar_kernel<3>;
+      case 4: return planar_kernel<4>;
+      default: break;
+    }
+  }
+  return [](const RobotModel& m, Workspace& ws, const double* q, const double* v, const double* tau,
+            double* vdot) { return articulated_body(m, ws, Algebra::Automatic, q, v, tau, vdot); };
 }
 
 }  // namespace detail

@@ -1,16 +1,32 @@
 #include "floatarm/core/integrator.hpp"
 
+#include <algorithm>
 #include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
-#include <vector>
+#include <stdexcept>
 
+#include "dynamics_internal.hpp"
 #include "floatarm/core/dynamics.hpp"
 #include "floatarm/core/kinematics.hpp"
 
 namespace floatarm::core {
 
 namespace odeint = boost::numeric::odeint;
-using State = std::vector<double>;
+
+namespace {
+
+// The state x = [q (nq), v (nv)]: an Eigen vector of fixed capacity, so the
+// steppers' buffers never touch the heap; odeint's Eigen support
+// (vector_space_algebra) does each RK stage as one vectorised expression.
+constexpr int kMaxState = 2 * (7 + kMaxLinks);
+using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxState, 1>;
+using Rk4 =
+    odeint::runge_kutta4_classic<State, double, State, double, odeint::vector_space_algebra>;
+using Dopri5 =
+    odeint::runge_kutta_dopri5<State, double, State, double, odeint::vector_space_algebra>;
+
+}  // namespace
 
 void validate_integrator_options(const IntegratorOptions& options) {
   if (options.substeps < 1) throw SpecError("substeps", "must be >= 1");
@@ -29,26 +45,35 @@ std::string to_string(IntegratorKind kind) {
 
 struct Integrator::Impl {
   Impl(const RobotModel& m, IntegratorOptions o)
-      : model(m), options(o), workspace(m), state(static_cast<std::size_t>(m.nq() + m.nv())),
-        torque(VecX::Zero(m.num_links())) {}
+      : model(m),
+        options(o),
+        planar(m.planar()),
+        nq(m.nq()),
+        nv(m.nv()),
+        workspace(m),
+        state(State::Zero(nq + nv)),
+        torque(VecX::Zero(m.num_links())),
+        forward_dynamics(detail::forward_dynamics_kernel(m)) {}
 
-  // dx/dt = [q̇(q, v), v̇ = FD(q, v, τ)]
+  // dx/dt = [q̇(q, v), v̇ = FD(q, v, τ)]. Sizes were checked once in step().
   void derivative(const State& x, State& dxdt, double /*t*/) {
-    const int nq = model.nq(), nv = model.nv();
-    const Eigen::Map<const VecX> q(x.data(), nq);
-    const Eigen::Map<const VecX> v(x.data() + nq, nv);
-    Eigen::Map<VecX> qdot(dxdt.data(), nq);
-    Eigen::Map<VecX> vdot(dxdt.data() + nq, nv);
-    configuration_derivative(model, q, v, qdot);
-    vdot = forward_dynamics(model, workspace, q, v, torque);
+    if (planar) {
+      std::copy_n(x.data() + nq, nv, dxdt.data());  // q̇ = v (a plain loop: 5 values)
+    } else {
+      configuration_derivative(model, x.head(nq), x.tail(nv), dxdt.head(nq));
+    }
+    forward_dynamics(model, workspace, x.data(), x.data() + nq, torque.data(), dxdt.data() + nq);
   }
 
   const RobotModel& model;
   IntegratorOptions options;
+  bool planar;
+  int nq, nv;
   Workspace workspace;
   State state;
   VecX torque;
-  odeint::runge_kutta4<State> rk4;
+  detail::ForwardDynamicsKernel forward_dynamics;  // ABA for this model, chosen once
+  Rk4 rk4;
 };
 
 Integrator::Integrator(const RobotModel& model, IntegratorOptions options) {
@@ -64,9 +89,12 @@ const IntegratorOptions& Integrator::options() const { return impl_->options; }
 
 bool Integrator::step(VecX& q, VecX& v, const VecX& joint_torque, double dt_s) {
   Impl& s = *impl_;
-  const int nq = s.model.nq(), nv = s.model.nv();
-  Eigen::Map<VecX>(s.state.data(), nq) = q;
-  Eigen::Map<VecX>(s.state.data() + nq, nv) = v;
+  const int nq = s.nq, nv = s.nv;
+  if (q.size() != nq || v.size() != nv || joint_torque.size() != s.model.num_links()) {
+    throw std::invalid_argument("Integrator::step: q, v or joint_torque has the wrong size");
+  }
+  s.state.head(nq) = q;
+  s.state.tail(nv) = v;
   s.torque = joint_torque;
   auto system = [&s](const State& x, State& dxdt, double t) { s.derivative(x, dxdt, t); };
   if (s.options.kind == IntegratorKind::RungeKutta4) {
@@ -74,14 +102,12 @@ bool Integrator::step(VecX& q, VecX& v, const VecX& joint_torque, double dt_s) {
     for (int k = 0; k < s.options.substeps; ++k) s.rk4.do_step(system, s.state, k * h, h);
   } else {
     auto stepper = odeint::make_controlled(s.options.absolute_tolerance, s.options.relative_tolerance,
-                                           odeint::runge_kutta_dopri5<State>());
+                                           Dopri5());
     odeint::integrate_adaptive(stepper, system, s.state, 0.0, dt_s, dt_s);
   }
-  for (double value : s.state) {
-    if (!std::isfinite(value)) return false;
-  }
-  q = Eigen::Map<const VecX>(s.state.data(), nq);
-  v = Eigen::Map<const VecX>(s.state.data() + nq, nv);
+  if (!s.state.allFinite()) return false;
+  q = s.state.head(nq);
+  v = s.state.tail(nv);
   normalize_configuration(s.model, q);
   return true;
 }

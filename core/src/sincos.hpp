@@ -55,8 +55,8 @@ FLOATARM_ALWAYS_INLINE SinCos sincos(double x) {
   double w = fn * kPio2_2;
   const double r = t - w;
   w = fn * kPio2_2t - ((t - r) - w);
-  const double y0 = r - w;          // the remainder, |y0| <= π/4 (+ a few ulp)
-  const double y1 = (r - y0) - w;   // and its tail
+  const double y0 = r - w;         // the remainder, |y0| <= π/4 (+ a few ulp)
+  const double y1 = (r - y0) - w;  // and its tail
 
   // fdlibm __kernel_sin(y0, y1, 1) and __kernel_cos(y0, y1).
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,

@@ -17,6 +17,7 @@
 #include "../../core/src/dynamics_internal.hpp"
 #include "../../core/src/sincos.hpp"
 #include "floatarm/core/dynamics.hpp"
+#include "floatarm/core/integrator.hpp"
 #include "floatarm/core/paper_system.hpp"
 #include "random_models.hpp"
 
@@ -52,7 +53,8 @@ void compare_methods(const ModelSpec& spec, int states, std::mt19937_64& rng, Wo
     const VecX v = random_vector(rng, model.nv(), 2.0);
     VecX torque(model.num_links());
     for (int i = 0; i < model.num_links(); ++i) {
-      torque(i) = uniform(rng, -3.0, 3.0) * model.nominal_joint_inertia()[static_cast<std::size_t>(i)];
+      torque(i) =
+          uniform(rng, -3.0, 3.0) * model.nominal_joint_inertia()[static_cast<std::size_t>(i)];
     }
     for (Algebra algebra : algebras) {
       const VecX aba = detail::forward_dynamics(model, ws, q, v, torque, algebra,
@@ -130,9 +132,9 @@ TEST(ArticulatedBody, InverseDynamicsOfTheAbaAccelerationsGivesBackTheTorques) {
 
 TEST(ArticulatedBody, CorruptedStatesGiveNanAccelerations) {
   for (const ModelSpec& spec : {paper_model_spec(3.0), [] {
-         std::mt19937_64 rng(24);
-         return random_spatial_spec(rng, 3, 2.0);
-       }()}) {
+                                  std::mt19937_64 rng(24);
+                                  return random_spatial_spec(rng, 3, 2.0);
+                                }()}) {
     const RobotModel model(spec);
     Workspace ws(model);
     VecX q = model.neutral_configuration();
@@ -142,6 +144,18 @@ TEST(ArticulatedBody, CorruptedStatesGiveNanAccelerations) {
     EXPECT_EQ(vdot.size(), model.nv());
     EXPECT_FALSE(vdot.allFinite());
   }
+}
+
+// The integrator's state type and unchecked derivative: a wrong-sized state is
+// refused at the step, not read out of bounds.
+TEST(ArticulatedBody, IntegratorStepChecksSizesOnce) {
+  const RobotModel model(paper_model_spec(3.0));
+  Integrator integrator(model);
+  VecX q = paper_initial_configuration(model), v = VecX::Zero(model.nv());
+  VecX wrong = VecX::Zero(model.nv() + 1);
+  EXPECT_THROW(integrator.step(q, wrong, VecX::Zero(2), 0.01), std::invalid_argument);
+  EXPECT_THROW(integrator.step(q, v, VecX::Zero(3), 0.01), std::invalid_argument);
+  EXPECT_TRUE(integrator.step(q, v, VecX::Ones(2), 0.01));
 }
 
 // Distance in units in the last place between two finite doubles.
