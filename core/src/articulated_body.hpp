@@ -25,7 +25,7 @@ template <class A>
 struct ArticulatedBody {
   typename A::Transform X;           // parent → body
   typename A::Motion v, c, a;        // twist, velocity-product acceleration, acceleration
-  typename A::ArticulatedInertia I;  // articulated inertia I^A
+  typename A::ArticulatedInertia I;  // articulated inertia I^A (projected in pass 2)
   typename A::Force p;               // articulated bias force p^A
   typename A::Force U;               // I^A S
   double inverse_D = 0.0;            // 1 / (Sᵀ I^A S)
@@ -47,7 +47,6 @@ bool articulated_body_forward_dynamics(const AlgorithmData<A>& d, int num_links,
                                        const double* q, const double* v, const double* tau,
                                        double* vdot) {
   static_assert(kLinks >= 0 && (kLinks == 0 || static_cast<std::size_t>(kLinks) < kBodies));
-  using Motion = typename A::Motion;
   using Force = typename A::Force;
   const int nb = d.base_dofs;  // a spatial algebra runs planar bases too
   const int n = kLinks > 0 ? kLinks : num_links;
@@ -65,9 +64,9 @@ bool articulated_body_forward_dynamics(const AlgorithmData<A>& d, int num_links,
     const auto k = static_cast<std::size_t>(i);
     ArticulatedBody<A>& b = body[k];
     b.X = A::joint_transform(d.joint[k], q_joint[i - 1]);
-    const Motion joint_twist = d.joint[k].S * v_joint[i - 1];
-    b.v = A::apply(b.X, body[k - 1].v) + joint_twist;
-    b.c = A::cross_motion(b.v, joint_twist);
+    b.v = A::apply(b.X, body[k - 1].v);
+    A::add_subspace(d.joint[k], v_joint[i - 1], b.v);
+    b.c = A::cross_subspace(b.v, d.joint[k], v_joint[i - 1]);
     b.I = A::articulated(d.inertia[k]);
     b.p = A::cross_force(b.v, A::multiply(d.inertia[k], b.v));
   }
@@ -78,17 +77,15 @@ bool articulated_body_forward_dynamics(const AlgorithmData<A>& d, int num_links,
   for (int i = n; i >= 1; --i) {
     const auto k = static_cast<std::size_t>(i);
     ArticulatedBody<A>& b = body[k];
-    const Motion& S = d.joint[k].S;
-    b.U = A::multiply(b.I, S);
-    const double D = A::dot(S, b.U);
-    ok = ok && D > 0.0;
+    b.U = A::times_subspace(b.I, d.joint[k]);
+    const double D = A::subspace_dot(d.joint[k], b.U);
+    ok &= D > 0.0;
     b.inverse_D = 1.0 / D;
-    b.u = tau[i - 1] - A::dot(S, b.p);
+    b.u = tau[i - 1] - A::subspace_dot(d.joint[k], b.p);
     const Force w = b.U * b.inverse_D;
-    typename A::ArticulatedInertia Ia = b.I;
-    A::subtract_outer(Ia, w, b.U);
-    const Force pa = b.p + A::multiply(Ia, b.c) + w * b.u;
-    A::add(body[k - 1].I, A::to_parent(b.X, Ia));
+    A::subtract_outer(b.I, w, b.U);  // in place: pass 3 needs only U, D and u
+    const Force pa = b.p + A::multiply(b.I, b.c) + w * b.u;
+    A::add_to_parent(b.X, b.I, body[k - 1].I);
     body[k - 1].p += A::apply_transpose(b.X, pa);
   }
 
@@ -99,10 +96,10 @@ bool articulated_body_forward_dynamics(const AlgorithmData<A>& d, int num_links,
   for (int i = 1; i <= n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ArticulatedBody<A>& b = body[k];
-    const Motion a = A::apply(b.X, body[k - 1].a) + b.c;
-    const double qdd = (b.u - A::dot(a, b.U)) * b.inverse_D;
+    b.a = A::apply(b.X, body[k - 1].a) + b.c;
+    const double qdd = (b.u - A::dot(b.a, b.U)) * b.inverse_D;
     vdot[nb + i - 1] = qdd;
-    b.a = a + d.joint[k].S * qdd;
+    A::add_subspace(d.joint[k], qdd, b.a);
   }
 
   if (!ok) {

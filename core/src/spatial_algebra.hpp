@@ -62,7 +62,8 @@ struct SpatialAlgebra {
     Mat3 E2 = Mat3::Zero();      // (O K²)ᵀ
     Vec3 r_o = Vec3::Zero();     // origin position in the parent
     Vec3 slide = Vec3::Zero();   // prismatic: the axis in parent coordinates, O·a
-    Motion S = Motion::Zero();   // motion subspace in child coordinates
+    Vec3 axis = Vec3::UnitZ();   // the unit axis a in child coordinates
+    Motion S = Motion::Zero();   // motion subspace in child coordinates: (a, 0) or (0, a)
   };
 
   static Joint joint_constants(const LinkSpec& link) {
@@ -75,6 +76,7 @@ struct SpatialAlgebra {
     j.E2 = (O * K * K).transpose();
     j.r_o = link.origin.position;
     j.slide = O * link.axis;
+    j.axis = link.axis;
     j.S = joint_subspace(link);
     return j;
   }
@@ -205,11 +207,48 @@ struct SpatialAlgebra {
     return out;
   }
 
-  // I − w Uᵀ with w = U / D: the inertia the parent feels through the joint.
-  static void subtract_outer(ArticulatedInertia& I, const Force& w, const Force& U) {
-    I.A.noalias() -= w.head<3>() * U.head<3>().transpose();
-    I.B.noalias() -= w.head<3>() * U.tail<3>().transpose();
-    I.C.noalias() -= w.tail<3>() * U.tail<3>().transpose();
+  // The joint's subspace S is half zero, (a, 0) revolute or (0, a) prismatic;
+  // these use it instead of 6-vector products.
+
+  // I S: (A a, Bᵀ a) or (B a, C a).
+  static Force times_subspace(const ArticulatedInertia& I, const Joint& j) {
+    Force U;
+    if (j.revolute) {
+      U.head<3>() = I.A * j.axis;
+      U.tail<3>() = I.B.transpose() * j.axis;
+    } else {
+      U.head<3>() = I.B * j.axis;
+      U.tail<3>() = I.C * j.axis;
+    }
+    return U;
+  }
+
+  // Sᵀ f.
+  static double subspace_dot(const Joint& j, const Force& f) {
+    return j.revolute ? j.axis.dot(f.head<3>()) : j.axis.dot(f.tail<3>());
+  }
+
+  // m + S x.
+  static void add_subspace(const Joint& j, double x, Motion& m) {
+    if (j.revolute) {
+      m.head<3>() += x * j.axis;
+    } else {
+      m.tail<3>() += x * j.axis;
+    }
+  }
+
+  // v × (S q̇): (ω × w, v × w) for w = a q̇ revolute, (0, ω × w) prismatic.
+  static Motion cross_subspace(const Motion& v, const Joint& j, double qd) {
+    const Vec3 w = qd * j.axis;
+    Motion out;
+    if (j.revolute) {
+      out.head<3>() = v.head<3>().cross(w);
+      out.tail<3>() = v.tail<3>().cross(w);
+    } else {
+      out.head<3>().setZero();
+      out.tail<3>() = v.head<3>().cross(w);
+    }
+    return out;
   }
 
   static void add(ArticulatedInertia& into, const ArticulatedInertia& other) {
@@ -218,19 +257,101 @@ struct SpatialAlgebra {
     into.C += other.C;
   }
 
-  // Xᵀ I X with X = [E 0; −E r× E]: rotate each block (A' = Eᵀ A E, ...) and
-  // then translate, B'' = B' + r× C', A'' = A' + r× B'ᵀ − B'' r× (C'' = C').
-  static ArticulatedInertia to_parent(const Transform& X, const ArticulatedInertia& I) {
-    const Mat3 Et = X.E.transpose();
-    const Mat3 A1 = Et * (I.A * X.E);
-    const Mat3 B1 = Et * (I.B * X.E);
-    const Mat3 C1 = Et * (I.C * X.E);
-    const Mat3 rx = skew(X.r);
-    ArticulatedInertia out;
-    out.C = C1;
-    out.B = B1 + rx * C1;
-    out.A = A1 + rx * B1.transpose() - out.B * rx;
-    return out;
+  // I − w Uᵀ with w = U / D: the inertia the parent feels through the joint.
+  // A and C stay exactly symmetric (upper triangle computed, then mirrored).
+  // w and U are copied first: as references they might alias I, and the
+  // compiler would reload them after every store.
+  static void subtract_outer(ArticulatedInertia& I, const Force& w_in, const Force& U_in) {
+    double w[6], U[6];
+    for (int k = 0; k < 6; ++k) {
+      w[k] = w_in(k);
+      U[k] = U_in(k);
+    }
+    for (int c = 0; c < 3; ++c) {
+      for (int r = 0; r <= c; ++r) {
+        I.A(r, c) -= w[r] * U[c];
+        I.C(r, c) -= w[3 + r] * U[3 + c];
+      }
+      for (int r = 0; r < 3; ++r) I.B(r, c) -= w[r] * U[3 + c];
+    }
+    for (int c = 0; c < 3; ++c) {
+      for (int r = c + 1; r < 3; ++r) {
+        I.A(r, c) = I.A(c, r);
+        I.C(r, c) = I.C(c, r);
+      }
+    }
+  }
+
+  // parent += Xᵀ I X, with X = [E 0; −E r× E]: rotate each block (A' = Eᵀ A E,
+  // ...) and then translate, B'' = B' + r× C', A'' = A' + r× B'ᵀ − B'' r×
+  // (C'' = C'). Written out in scalars, with E held in registers: the symmetric
+  // blocks are rotated as symmetric (six entries), r× is applied as cross
+  // products, and the result goes straight into the parent's sum (written
+  // last, since `parent` might alias the inputs as far as the compiler knows).
+  static void add_to_parent(const Transform& X, const ArticulatedInertia& I,
+                            ArticulatedInertia& parent) {
+    const double e00 = X.E(0, 0), e01 = X.E(0, 1), e02 = X.E(0, 2);
+    const double e10 = X.E(1, 0), e11 = X.E(1, 1), e12 = X.E(1, 2);
+    const double e20 = X.E(2, 0), e21 = X.E(2, 1), e22 = X.E(2, 2);
+    const double rx = X.r.x(), ry = X.r.y(), rz = X.r.z();
+    // (M E)(i, ·) = M(i, ·) E, row by row.
+    auto times_E = [&](const Mat3& M, double out[3][3]) {
+      for (int i = 0; i < 3; ++i) {
+        const double m0 = M(i, 0), m1 = M(i, 1), m2 = M(i, 2);
+        out[i][0] = m0 * e00 + m1 * e10 + m2 * e20;
+        out[i][1] = m0 * e01 + m1 * e11 + m2 * e21;
+        out[i][2] = m0 * e02 + m1 * e12 + m2 * e22;
+      }
+    };
+    // (Eᵀ N)(i, j) = E(·, i) · N(·, j), column by column; `upper`: i <= j only.
+    auto Et_times = [&](const double N[3][3], double out[3][3], bool upper) {
+      for (int j = 0; j < 3; ++j) {
+        const double n0 = N[0][j], n1 = N[1][j], n2 = N[2][j];
+        out[0][j] = e00 * n0 + e10 * n1 + e20 * n2;
+        if (!upper || j >= 1) out[1][j] = e01 * n0 + e11 * n1 + e21 * n2;
+        if (!upper || j >= 2) out[2][j] = e02 * n0 + e12 * n1 + e22 * n2;
+      }
+    };
+    double T[3][3], A1[3][3], B1[3][3], C1[3][3];
+    times_E(I.A, T);
+    Et_times(T, A1, true);
+    times_E(I.B, T);
+    Et_times(T, B1, false);
+    times_E(I.C, T);
+    Et_times(T, C1, true);
+    C1[1][0] = C1[0][1];
+    C1[2][0] = C1[0][2];
+    C1[2][1] = C1[1][2];
+    double B2[3][3];  // B'' = B' + r× C', column j: r × C'_j
+    for (int j = 0; j < 3; ++j) {
+      B2[0][j] = B1[0][j] + (ry * C1[2][j] - rz * C1[1][j]);
+      B2[1][j] = B1[1][j] + (rz * C1[0][j] - rx * C1[2][j]);
+      B2[2][j] = B1[2][j] + (rx * C1[1][j] - ry * C1[0][j]);
+    }
+    // A'' = A' + N − P with N = r× B'ᵀ (column j: r × row j of B') and
+    // P = B'' r× (row j: row j of B'' × r); upper triangle, it is symmetric.
+    double N[3][3], P[3][3];
+    for (int j = 0; j < 3; ++j) {
+      const double b0 = B1[j][0], b1 = B1[j][1], b2 = B1[j][2];
+      N[0][j] = ry * b2 - rz * b1;
+      N[1][j] = rz * b0 - rx * b2;
+      N[2][j] = rx * b1 - ry * b0;
+      const double m0 = B2[j][0], m1 = B2[j][1], m2 = B2[j][2];
+      P[j][0] = m1 * rz - m2 * ry;
+      P[j][1] = m2 * rx - m0 * rz;
+      P[j][2] = m0 * ry - m1 * rx;
+    }
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i <= j; ++i) {
+        const double a = A1[i][j] + (N[i][j] - P[i][j]);
+        parent.A(i, j) += a;
+        if (i != j) parent.A(j, i) += a;
+      }
+      for (int i = 0; i < 3; ++i) {
+        parent.B(i, j) += B2[i][j];
+        parent.C(i, j) += C1[i][j];
+      }
+    }
   }
 
   // The base orientation R (base frame in the inertial frame) from the
