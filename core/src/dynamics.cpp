@@ -3,28 +3,12 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
-#include "articulated_body.hpp"
-#include "articulated_body_planar.hpp"
 #include "dynamics_internal.hpp"
-#include "planar_algebra.hpp"
-#include "rigid_body_algorithms.hpp"
 #include "small_cholesky.hpp"
-#include "spatial_algebra.hpp"
+#include "workspace_data.hpp"
 
 namespace floatarm::core {
-
-namespace detail {
-struct WorkspaceData {
-  explicit WorkspaceData(const RobotModel& model) : spatial(model), planar(model) {}
-  AlgorithmData<SpatialAlgebra> spatial;
-  AlgorithmData<PlanarAlgebra> planar;
-  // ABA scratch for any number of links (kMaxLinks): no allocation per call.
-  ArticulatedBodies<SpatialAlgebra, kMaxLinks> spatial_bodies;
-  PlanarArticulatedBodies<kMaxLinks> planar_bodies;
-};
-}  // namespace detail
 
 Workspace::Workspace(const RobotModel& model)
     : mass_matrix(MatX::Zero(model.nv(), model.nv())),
@@ -43,7 +27,8 @@ namespace {
 
 // Sizes are checked once at each entry, never in the recursions (Pinocchio's habit).
 [[noreturn]] void size_error(const char* what, int expected, Eigen::Index got) {
-  const std::string unit = what[0] == 'q' ? " coordinates" : what[0] == 'v' ? " velocities" : " values";
+  const std::string unit =
+      what[0] == 'q' ? " coordinates" : (what[0] == 'v' ? " velocities" : " values");
   throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) + unit +
                               ", got " + std::to_string(got));
 }
@@ -106,43 +91,13 @@ const VecX& inverse_dynamics(const RobotModel& model, Workspace& ws, const Eigen
 
 namespace {
 
-using detail::AlgorithmData;
-using detail::PlanarAlgebra;
-
-// Planar ABA with the number of links fixed at compile time where it is small
-// (the loops unroll and the scratch stays on the stack, mostly in registers),
-// at run time otherwise.
-template <int kLinks>
-bool planar_fixed(const AlgorithmData<PlanarAlgebra>& d, const double* q, const double* v,
-                  const double* tau, double* vdot) {
-  detail::PlanarArticulatedBodies<kLinks> bodies;
-  return detail::planar_articulated_body_forward_dynamics<kLinks>(d, kLinks, bodies.data(), q, v,
-                                                                  tau, vdot);
-}
-
+// The ABA kernel of the workspace for `algebra` (chosen when it was made).
 bool articulated_body(const RobotModel& model, Workspace& ws, Algebra algebra, const double* q,
                       const double* v, const double* tau, double* vdot) {
   detail::WorkspaceData& data = ws.data();
-  const int n = model.num_links();
-  if (use_planar(model, algebra)) {
-    switch (n) {
-      case 1: return planar_fixed<1>(data.planar, q, v, tau, vdot);
-      case 2: return planar_fixed<2>(data.planar, q, v, tau, vdot);
-      case 3: return planar_fixed<3>(data.planar, q, v, tau, vdot);
-      case 4: return planar_fixed<4>(data.planar, q, v, tau, vdot);
-      default:
-        return detail::planar_articulated_body_forward_dynamics<0>(
-            data.planar, n, data.planar_bodies.data(), q, v, tau, vdot);
-    }
-  }
-  return detail::articulated_body_forward_dynamics<detail::SpatialAlgebra, 0>(
-      data.spatial, n, data.spatial_bodies, q, v, tau, vdot);
-}
-
-template <int kLinks>
-bool planar_kernel(const RobotModel&, Workspace& ws, const double* q, const double* v,
-                   const double* tau, double* vdot) {
-  return planar_fixed<kLinks>(ws.data().planar, q, v, tau, vdot);
+  const detail::ArticulatedBodyKernel kernel =
+      use_planar(model, algebra) ? data.automatic_kernel : data.spatial_kernel;
+  return kernel(data, q, v, tau, vdot);
 }
 
 // v̇ = M⁻¹ (τ − N) by CRBA, RNEA and a Cholesky factorisation (the method before ABA).
@@ -178,30 +133,26 @@ namespace detail {
 const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
                              const Eigen::Ref<const VecX>& v,
                              const Eigen::Ref<const VecX>& joint_torque, Algebra algebra,
-                             ForwardDynamicsMethod method) {
+                             ForwardDynamicsMethod method, KernelIsa isa) {
   check_sizes(model, ws, q, &v);
   check_torque_size(model, joint_torque);
   if (method == ForwardDynamicsMethod::CompositeRigidBody) {
     composite_rigid_body(model, ws, q, v, joint_torque, algebra);
-  } else {
+  } else if (isa == KernelIsa::Best) {
     articulated_body(model, ws, algebra, q.data(), v.data(), joint_torque.data(),
                      ws.acceleration.data());
+  } else {
+    const Algebra chosen = use_planar(model, algebra) ? Algebra::Automatic : Algebra::Spatial;
+    articulated_body_kernel(model, chosen, isa)(ws.data(), q.data(), v.data(),
+                                                joint_torque.data(), ws.acceleration.data());
   }
   return ws.acceleration;
 }
 
-ForwardDynamicsKernel forward_dynamics_kernel(const RobotModel& model) {
-  if (model.planar()) {
-    switch (model.num_links()) {
-      case 1: return planar_kernel<1>;
-      case 2: return planar_kernel<2>;
-      case 3: return planar_kernel<3>;
-      case 4: return planar_kernel<4>;
-      default: break;
-    }
-  }
-  return [](const RobotModel& m, Workspace& ws, const double* q, const double* v, const double* tau,
-            double* vdot) { return articulated_body(m, ws, Algebra::Automatic, q, v, tau, vdot); };
+bool forward_dynamics_unchecked(Workspace& ws, const double* q, const double* v,
+                                const double* joint_torque, double* vdot) {
+  WorkspaceData& data = ws.data();
+  return data.automatic_kernel(data, q, v, joint_torque, vdot);
 }
 
 }  // namespace detail

@@ -52,8 +52,7 @@ struct Integrator::Impl {
         nv(m.nv()),
         workspace(m),
         state(State::Zero(nq + nv)),
-        torque(VecX::Zero(m.num_links())),
-        forward_dynamics(detail::forward_dynamics_kernel(m)) {}
+        torque(VecX::Zero(m.num_links())) {}
 
   // dx/dt = [q̇(q, v), v̇ = FD(q, v, τ)]. Sizes were checked once in step().
   void derivative(const State& x, State& dxdt, double /*t*/) {
@@ -62,7 +61,8 @@ struct Integrator::Impl {
     } else {
       configuration_derivative(model, x.head(nq), x.tail(nv), dxdt.head(nq));
     }
-    forward_dynamics(model, workspace, x.data(), x.data() + nq, torque.data(), dxdt.data() + nq);
+    detail::forward_dynamics_unchecked(workspace, x.data(), x.data() + nq, torque.data(),
+                                       dxdt.data() + nq);
   }
 
   const RobotModel& model;
@@ -72,7 +72,6 @@ struct Integrator::Impl {
   Workspace workspace;
   State state;
   VecX torque;
-  detail::ForwardDynamicsKernel forward_dynamics;  // ABA for this model, chosen once
   Rk4 rk4;
 };
 
