@@ -5,7 +5,9 @@
 // makes the paper's planar system several times faster; the tests check it
 // against the spatial algebra on planar models.
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 
 #include "floatarm/core/robot_model.hpp"
 #include "sincos.hpp"
@@ -55,6 +57,9 @@ struct PlanarAlgebra {
     double axis_z = 1.0;          // revolute: the axis is ±e_z
     double cos_o = 1.0;           // origin rotation about z: (cos, sin) = (R00, R10)
     double sin_o = 0.0;
+    // (cos, sin) of origin + k·π/2, k = 0..3: the origin rotation composed with
+    // the quadrant of the joint angle (exact: a swap and signs of cos_o, sin_o).
+    std::array<double, 4> cos_ok{}, sin_ok{};
     Vec2 r_o = Vec2::Zero();      // origin position in the parent
     Vec2 slide = Vec2::Zero();    // prismatic: the axis in parent coordinates, O·axis
     Motion S = Motion::Zero();    // motion subspace in child coordinates
@@ -68,6 +73,12 @@ struct PlanarAlgebra {
     j.axis_z = link.axis.z();
     j.cos_o = link.origin.rotation(0, 0);
     j.sin_o = link.origin.rotation(1, 0);
+    for (int k = 0; k < 4; ++k) {  // each quarter turn: (c, s) -> (−s, c)
+      const double c = k == 0 ? j.cos_o : (k == 1 ? -j.sin_o : (k == 2 ? -j.cos_o : j.sin_o));
+      const double s = k == 0 ? j.sin_o : (k == 1 ? j.cos_o : (k == 2 ? -j.sin_o : -j.cos_o));
+      j.cos_ok[static_cast<std::size_t>(k)] = c;
+      j.sin_ok[static_cast<std::size_t>(k)] = s;
+    }
     j.r_o = link.origin.position.head<2>();
     const Vec2 axis = link.axis.head<2>();
     j.slide = Vec2(j.cos_o * axis.x() - j.sin_o * axis.y(), j.sin_o * axis.x() + j.cos_o * axis.y());

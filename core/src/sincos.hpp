@@ -38,8 +38,18 @@ struct SinCos {
 #define FLOATARM_ALWAYS_INLINE inline
 #endif
 
-FLOATARM_ALWAYS_INLINE SinCos sincos(double x) {
-  if (!(std::abs(x) <= 0x1p19)) return SinCos{std::sin(x), std::cos(x)};
+// sin and cos of the remainder r = x − quadrant·π/2, |r| <= π/4, and the
+// quadrant mod 4: sin x and cos x up to the quadrant's swap and signs. For
+// callers that can fold the quadrant into something else (a rotation they
+// compose with); sincos() below applies it. `fallback` is set, and the result
+// is (sin x, cos x) with quadrant 0, where the reduction does not apply.
+struct ReducedSinCos {
+  double sin, cos;
+  int quadrant;  // 0..3
+};
+
+FLOATARM_ALWAYS_INLINE ReducedSinCos reduced_sincos(double x) {
+  if (!(std::abs(x) <= 0x1p19)) return ReducedSinCos{std::sin(x), std::cos(x), 0};
 
   // n = round(x / (π/2)), by the 1.5·2^52 trick (round to nearest in the default mode).
   constexpr double kInvPio2 = 6.36619772367581382433e-01;
@@ -74,14 +84,19 @@ FLOATARM_ALWAYS_INLINE SinCos sincos(double x) {
   const double hz = 0.5 * z;
   const double one_minus_hz = 1.0 - hz;
   const double cos_r = one_minus_hz + (((1.0 - one_minus_hz) - hz) + (z * cr - y0 * y1));
+  return ReducedSinCos{sin_r, cos_r, static_cast<int>(n & 3)};
+}
 
-  // Quadrant n mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s). Branch-free:
+FLOATARM_ALWAYS_INLINE SinCos sincos(double x) {
+  const ReducedSinCos r = reduced_sincos(x);
+  // Quadrant n: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s). Branch-free:
   // the quadrant is data, and a mispredicted branch costs more than these bit operations.
-  const std::uint64_t swap = 0 - static_cast<std::uint64_t>(n & 1);
-  const std::uint64_t s_bits = std::bit_cast<std::uint64_t>(sin_r);
-  const std::uint64_t c_bits = std::bit_cast<std::uint64_t>(cos_r);
-  const std::uint64_t sin_sign = static_cast<std::uint64_t>(n & 2) << 62;
-  const std::uint64_t cos_sign = static_cast<std::uint64_t>((n + 1) & 2) << 62;
+  const auto n = static_cast<std::uint64_t>(r.quadrant);
+  const std::uint64_t swap = 0 - (n & 1);
+  const std::uint64_t s_bits = std::bit_cast<std::uint64_t>(r.sin);
+  const std::uint64_t c_bits = std::bit_cast<std::uint64_t>(r.cos);
+  const std::uint64_t sin_sign = (n & 2) << 62;
+  const std::uint64_t cos_sign = ((n + 1) & 2) << 62;
   return SinCos{std::bit_cast<double>(((s_bits & ~swap) | (c_bits & swap)) ^ sin_sign),
                 std::bit_cast<double>(((c_bits & ~swap) | (s_bits & swap)) ^ cos_sign)};
 }
