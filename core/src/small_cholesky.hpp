@@ -73,4 +73,44 @@ inline bool cholesky_solve_in_place(Eigen::Matrix<double, N, N>& A, Eigen::Matri
   return true;
 }
 
+// Solves A x = b for a fixed size N by LDLᵀ, reading the lower triangle of A
+// (b becomes x). No square roots and one reciprocal per pivot: the
+// substitutions only multiply, which keeps the chain of long-latency divisions
+// at N (Cholesky has N square roots, N reciprocals and 2N divisions in a row).
+// Returns false if a pivot is not positive (A not positive definite).
+template <int N>
+inline bool ldlt_solve(const Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, 1>& b) {
+  double L[N][N];  // unit lower triangle, below the diagonal
+  double inverse_d[N];
+  double d[N];
+  bool ok = true;
+  for (int j = 0; j < N; ++j) {
+    double LD[N];  // L(j, k) d(k)
+    double diagonal = A(j, j);
+    for (int k = 0; k < j; ++k) {
+      LD[k] = L[j][k] * d[k];
+      diagonal -= LD[k] * L[j][k];
+    }
+    ok &= diagonal > 0.0;
+    d[j] = diagonal;
+    inverse_d[j] = 1.0 / diagonal;
+    for (int i = j + 1; i < N; ++i) {
+      double sum = A(i, j);
+      for (int k = 0; k < j; ++k) sum -= L[i][k] * LD[k];
+      L[i][j] = sum * inverse_d[j];
+    }
+  }
+  for (int i = 0; i < N; ++i) {  // L y = b
+    double sum = b(i);
+    for (int k = 0; k < i; ++k) sum -= L[i][k] * b(k);
+    b(i) = sum;
+  }
+  for (int i = N - 1; i >= 0; --i) {  // D Lᵀ x = y
+    double sum = b(i) * inverse_d[i];
+    for (int k = i + 1; k < N; ++k) sum -= L[k][i] * b(k);
+    b(i) = sum;
+  }
+  return ok;
+}
+
 }  // namespace floatarm::core::detail

@@ -391,7 +391,7 @@ struct SpatialAlgebra {
       L.bottomLeftCorner<3, 3>() = I.B.transpose();
       L.bottomRightCorner<3, 3>() = I.C;
       a = -p;
-      const bool ok = cholesky_solve_in_place<6>(L, a);
+      const bool ok = ldlt_solve<6>(L, a);
       Eigen::Map<Vec3> base_linear(vdot), base_angular(vdot + 3);
       base_linear = B.R * (a.tail<3>() + twist.head<3>().cross(twist.tail<3>()));
       base_angular = a.head<3>();
