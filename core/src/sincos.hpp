@@ -4,7 +4,7 @@
 // the call itself forces every live SSE register to be spilled (all are
 // caller-saved); for the planar system that was a third of forward dynamics.
 //
-// Method (FreeBSD/musl libm, from Sun's fdlibm): reduce x by π/2 in two
+// Method (FreeBSD/musl libm, from Sun's fdlibm): reduce x by π/2 in one or two
 // Cody–Waite steps with a 33-bit split of π/2, keeping the remainder as a
 // head y0 and tail y1, then evaluate fdlibm's minimax kernels __kernel_sin and
 // __kernel_cos on [−π/4, π/4] (error < 1 ulp there) and pick the quadrant.
@@ -55,18 +55,28 @@ FLOATARM_ALWAYS_INLINE ReducedSinCos reduced_sincos(double x) {
   constexpr double kInvPio2 = 6.36619772367581382433e-01;
   constexpr double kRound = 0x1.8p52;
   constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of π/2
+  constexpr double kPio2_1t = 6.07710050650619224932e-11;  // π/2 − kPio2_1
   constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
   constexpr double kPio2_2t = 2.02226624879595063154e-21;  // π/2 − (kPio2_1 + kPio2_2)
   const double fn = (x * kInvPio2 + kRound) - kRound;
   const auto n = static_cast<std::int64_t>(fn);
-  // x − n·π/2: fn·kPio2_1 and fn·kPio2_2 are exact for |n| < 2^20, the first
-  // difference is exact (Sterbenz), the second keeps its rounding error in w.
-  const double t = x - fn * kPio2_1;
-  double w = fn * kPio2_2;
-  const double r = t - w;
-  w = fn * kPio2_2t - ((t - r) - w);
-  const double y0 = r - w;         // the remainder, |y0| <= π/4 (+ a few ulp)
-  const double y1 = (r - y0) - w;  // and its tail
+  // x − n·π/2 as fdlibm's __ieee754_rem_pio2 does it for medium |x|: fn·kPio2_1
+  // is exact for |n| < 2^20 and so is the difference (Sterbenz); one step is
+  // good to 85 bits. Where that cancels more than 16 bits (x near a multiple of
+  // π/2, rare: a predictable branch off the critical path), a second step with
+  // the next 33 bits, good to 118. |y0| < |x| 2^-16 holds whenever fdlibm's
+  // exponent test asks for the second step.
+  double r = x - fn * kPio2_1;
+  double w = fn * kPio2_1t;
+  double y0 = r - w;
+  if (std::abs(y0) < std::abs(x) * 0x1p-16) [[unlikely]] {
+    const double t = r;
+    w = fn * kPio2_2;
+    r = t - w;
+    w = fn * kPio2_2t - ((t - r) - w);
+    y0 = r - w;
+  }
+  const double y1 = (r - y0) - w;  // the tail of the remainder y0, |y0| <= π/4 (+ a few ulp)
 
   // fdlibm __kernel_sin(y0, y1, 1) and __kernel_cos(y0, y1).
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
