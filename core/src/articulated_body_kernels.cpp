@@ -27,12 +27,12 @@ namespace {
 // Planar ABA with the number of links fixed at compile time where it is small
 // (the loops unroll and the scratch stays on the stack, mostly in registers),
 // at run time otherwise (kLinks = 0).
-template <int kLinks>
+template <int kLinks, bool kAllRevolute = false>
 bool planar(WorkspaceData& w, const double* q, const double* v, const double* tau, double* vdot) {
   if constexpr (kLinks > 0) {
     PlanarArticulatedBodies<kLinks> bodies;
-    return planar_articulated_body_forward_dynamics<kLinks>(w.planar, kLinks, bodies.data(), q, v,
-                                                            tau, vdot);
+    return planar_articulated_body_forward_dynamics<kLinks, kAllRevolute>(
+        w.planar, kLinks, bodies.data(), q, v, tau, vdot);
   } else {
     return planar_articulated_body_forward_dynamics<0>(w.planar, w.num_links,
                                                        w.planar_bodies.data(), q, v, tau, vdot);
@@ -46,11 +46,11 @@ bool spatial(WorkspaceData& w, const double* q, const double* v, const double* t
 
 #ifdef FLOATARM_AVX_KERNELS
 // flatten: everything the kernel calls is inlined, hence compiled for AVX too.
-template <int kLinks>
+template <int kLinks, bool kAllRevolute>
 [[gnu::target("avx"), gnu::flatten]] bool planar_avx(WorkspaceData& w, const double* q,
                                                      const double* v, const double* tau,
                                                      double* vdot) {
-  return planar<kLinks>(w, q, v, tau, vdot);
+  return planar<kLinks, kAllRevolute>(w, q, v, tau, vdot);
 }
 
 [[gnu::target("avx"), gnu::flatten]] bool spatial_avx(WorkspaceData& w, const double* q,
@@ -61,12 +61,14 @@ template <int kLinks>
 #endif
 
 template <int kLinks>
-ArticulatedBodyKernel planar_kernel(bool avx) {
+ArticulatedBodyKernel planar_kernel(bool avx, bool all_revolute) {
 #ifdef FLOATARM_AVX_KERNELS
-  if (avx) return planar_avx<kLinks>;
+  if (avx && all_revolute) return planar_avx<kLinks, true>;
+  if (avx) return planar_avx<kLinks, false>;
 #endif
   (void)avx;
-  return planar<kLinks>;
+  if (all_revolute) return planar<kLinks, true>;
+  return planar<kLinks, false>;
 }
 
 }  // namespace
@@ -87,17 +89,21 @@ ArticulatedBodyKernel articulated_body_kernel(const RobotModel& model, Algebra a
                                               KernelIsa isa) {
   const bool avx = isa != KernelIsa::Baseline && avx_kernels_available();
   if (model.planar() && algebra == Algebra::Automatic) {
+    bool all_revolute = true;  // the paper's arms: no joint-type branches at all
+    for (int i = 0; i < model.num_links(); ++i) {
+      all_revolute = all_revolute && model.link(i).joint == JointType::Revolute;
+    }
     switch (model.num_links()) {
       case 1:
-        return planar_kernel<1>(avx);
+        return planar_kernel<1>(avx, all_revolute);
       case 2:
-        return planar_kernel<2>(avx);
+        return planar_kernel<2>(avx, all_revolute);
       case 3:
-        return planar_kernel<3>(avx);
+        return planar_kernel<3>(avx, all_revolute);
       case 4:
-        return planar_kernel<4>(avx);
+        return planar_kernel<4>(avx, all_revolute);
       default:
-        return planar_kernel<0>(avx);
+        return planar_kernel<0>(avx, false);
     }
   }
 #ifdef FLOATARM_AVX_KERNELS

@@ -101,7 +101,7 @@ inline void add_to_parent(const PlanarArticulatedBody& b, PlanarArticulatedBody&
 // definite (only for corrupted states).
 // The arrays must not overlap (__restrict: without it every store to `body`
 // or `vdot` would force the model constants and inputs to be reloaded).
-template <int kLinks>
+template <int kLinks, bool kAllRevolute = false>
 bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>& d, int num_links,
                                               PlanarArticulatedBody* __restrict body,
                                               const double* __restrict q,
@@ -119,7 +119,7 @@ bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>
     const PlanarAlgebra::Joint& j = d.joint[static_cast<std::size_t>(i)];
     PlanarArticulatedBody& b = body[i];
     const double qi = q_joint[i - 1];
-    if (j.revolute) {
+    if (kAllRevolute || j.revolute) {
       // angle = quadrant·π/2 + r: cos(origin + angle) from the origin rotated by
       // the quadrant (a table) and r, the same products as with sincos().
       const ReducedSinCos angle = reduced_sincos(j.axis_z * qi);
@@ -149,7 +149,7 @@ bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>
   for (int i = n; i >= 1; --i) {
     const PlanarAlgebra::Joint& j = d.joint[static_cast<std::size_t>(i)];
     PlanarArticulatedBody& b = body[i];
-    if (j.revolute) {
+    if (kAllRevolute || j.revolute) {
       const double sigma = j.axis_z;
       b.U0 = sigma * b.I00;
       b.U1 = sigma * b.I01;
@@ -199,7 +199,7 @@ bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>
     b.w = parent.w;
     b.vx = b.cos_a * ux + b.sin_a * uy;
     b.vy = b.cos_a * uy - b.sin_a * ux;
-    if (j.revolute) {
+    if (kAllRevolute || j.revolute) {
       const double joint_rate = j.axis_z * qdi;
       b.w += joint_rate;
       b.c1 = joint_rate * b.vy;
@@ -221,7 +221,7 @@ bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>
     PlanarArticulatedBody& b = body[i];
     PlanarArticulatedBody& parent = body[i - 1];
     double pa0;
-    if (j.revolute) {
+    if (kAllRevolute || j.revolute) {
       b.u = tau[i - 1] - j.axis_z * b.p0;
       // The moment of p^a is exactly the joint torque about the axis:
       // p0 + σ I00 (τ − σ p0) / (σ² I00) = τ / σ = σ τ (σ = ±1).
@@ -276,7 +276,7 @@ bool planar_articulated_body_forward_dynamics(const AlgorithmData<PlanarAlgebra>
     b.a2 = (b.cos_a * uy - b.sin_a * ux) + b.c2;
     const double qdd = (b.u - (b.U0 * b.a0 + b.U1 * b.a1 + b.U2 * b.a2)) * b.inverse_D;
     vdot[3 + i - 1] = qdd;
-    if (j.revolute) {
+    if (kAllRevolute || j.revolute) {
       b.a0 += j.axis_z * qdd;
     } else {
       b.a1 += j.S(1) * qdd;
