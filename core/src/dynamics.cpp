@@ -33,8 +33,8 @@ namespace {
                               ", got " + std::to_string(got));
 }
 
-inline void check_sizes(const RobotModel& model, const Workspace& ws, const Eigen::Ref<const VecX>& q,
-                        const Eigen::Ref<const VecX>* v) {
+inline void check_sizes(const RobotModel& model, const Workspace& ws,
+                        const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>* v) {
   if (ws.nv() != model.nv()) throw std::invalid_argument("workspace was made for another model");
   if (q.size() != model.nq()) size_error("q", model.nq(), q.size());
   if (v != nullptr && v->size() != model.nv()) size_error("v", model.nv(), v->size());
@@ -130,21 +130,17 @@ inline void check_torque_size(const RobotModel& model, const Eigen::Ref<const Ve
 
 namespace detail {
 
-const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
-                             const Eigen::Ref<const VecX>& v,
+const VecX& forward_dynamics(const RobotModel& model, Workspace& ws,
+                             const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                              const Eigen::Ref<const VecX>& joint_torque, Algebra algebra,
-                             ForwardDynamicsMethod method, KernelIsa isa) {
+                             ForwardDynamicsMethod method) {
   check_sizes(model, ws, q, &v);
   check_torque_size(model, joint_torque);
   if (method == ForwardDynamicsMethod::CompositeRigidBody) {
     composite_rigid_body(model, ws, q, v, joint_torque, algebra);
-  } else if (isa == KernelIsa::Best) {
+  } else {
     articulated_body(model, ws, algebra, q.data(), v.data(), joint_torque.data(),
                      ws.acceleration.data());
-  } else {
-    const Algebra chosen = use_planar(model, algebra) ? Algebra::Automatic : Algebra::Spatial;
-    articulated_body_kernel(model, chosen, isa)(ws.data(), q.data(), v.data(),
-                                                joint_torque.data(), ws.acceleration.data());
   }
   return ws.acceleration;
 }
@@ -157,11 +153,12 @@ bool forward_dynamics_unchecked(Workspace& ws, const double* q, const double* v,
 
 }  // namespace detail
 
-// ABA: Featherstone (2008), ch. 7 and 9.3; see articulated_body.hpp. M and N
-// are not formed (ws.mass_matrix and ws.bias keep what they held). A failure
-// leaves NaN in v̇ (see dynamics.hpp).
-const VecX& forward_dynamics(const RobotModel& model, Workspace& ws, const Eigen::Ref<const VecX>& q,
-                             const Eigen::Ref<const VecX>& v,
+// ABA: Featherstone (2008), ch. 7 and 9.3 (articulated_body_planar.hpp,
+// articulated_body.hpp), by the kernel the workspace picked for the model
+// (articulated_body_kernels.cpp). M and N are not formed (ws.mass_matrix and
+// ws.bias keep what they held). A failure leaves NaN in v̇ (see dynamics.hpp).
+const VecX& forward_dynamics(const RobotModel& model, Workspace& ws,
+                             const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,
                              const Eigen::Ref<const VecX>& joint_torque, Algebra algebra) {
   check_sizes(model, ws, q, &v);
   check_torque_size(model, joint_torque);

@@ -81,7 +81,8 @@ struct PlanarAlgebra {
     }
     j.r_o = link.origin.position.head<2>();
     const Vec2 axis = link.axis.head<2>();
-    j.slide = Vec2(j.cos_o * axis.x() - j.sin_o * axis.y(), j.sin_o * axis.x() + j.cos_o * axis.y());
+    j.slide = Vec2(j.cos_o * axis.x() - j.sin_o * axis.y(),  // O·axis
+                   j.sin_o * axis.x() + j.cos_o * axis.y());
     j.S = joint_subspace(link);
     return j;
   }

@@ -24,7 +24,9 @@ struct AlgorithmData {
   static constexpr std::size_t kBodies = kMaxLinks + 1;
 
   explicit AlgorithmData(const RobotModel& model)
-      : planar_base(model.planar()), base_dofs(model.base_dofs()), base_coords(model.base_coords()) {
+      : planar_base(model.planar()),
+        base_dofs(model.base_dofs()),
+        base_coords(model.base_coords()) {
     S.fill(Motion::Zero());
     v.fill(Motion::Zero());
     a.fill(Motion::Zero());
@@ -44,7 +46,7 @@ struct AlgorithmData {
   int base_dofs, base_coords;
   std::array<typename A::Joint, kBodies> joint;  // [i] link i−1's joint constants (i ≥ 1)
   std::array<Transform, kBodies> X;        // [i] parent → body i (i ≥ 1), from q
-  std::array<Motion, kBodies> S;           // [i] joint motion subspace in body i coordinates (constant)
+  std::array<Motion, kBodies> S;           // [i] joint motion subspace, body i coordinates (constant)
   std::array<Inertia, kBodies> inertia;    // [i] body inertia about its frame origin (constant)
   std::array<Inertia, kBodies> composite;  // [i] inertia of bodies i..n (CRBA)
   std::array<Motion, kBodies> v, a;        // body twists and accelerations, body coordinates

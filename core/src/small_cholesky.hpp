@@ -46,7 +46,8 @@ inline bool cholesky_solve_in_place(MatX& A, VecX& b) {
 // 3 planar, 6 spatial): loops with constant bounds, fully unrolled by the
 // compiler. A is read from its lower triangle and overwritten with L; b with x.
 template <int N>
-inline bool cholesky_solve_in_place(Eigen::Matrix<double, N, N>& A, Eigen::Matrix<double, N, 1>& b) {
+inline bool cholesky_solve_in_place(Eigen::Matrix<double, N, N>& A,
+                                    Eigen::Matrix<double, N, 1>& b) {
   for (int j = 0; j < N; ++j) {
     double diagonal = A(j, j);
     for (int k = 0; k < j; ++k) diagonal -= A(j, k) * A(j, k);

@@ -251,12 +251,6 @@ struct SpatialAlgebra {
     return out;
   }
 
-  static void add(ArticulatedInertia& into, const ArticulatedInertia& other) {
-    into.A += other.A;
-    into.B += other.B;
-    into.C += other.C;
-  }
-
   // I − w Uᵀ with w = U / D: the inertia the parent feels through the joint.
   // A and C stay exactly symmetric (upper triangle computed, then mirrored).
   // w and U are copied first: as references they might alias I, and the

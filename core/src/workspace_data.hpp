@@ -21,10 +21,8 @@ using ArticulatedBodyKernel = bool (*)(WorkspaceData& data, const double* q, con
                                        const double* tau, double* vdot);
 
 // The kernel for `model` in `algebra` (planar: 1-4 links fixed at compile
-// time, more at run time; spatial: run time). An unavailable ISA falls back
-// to Baseline.
-ArticulatedBodyKernel articulated_body_kernel(const RobotModel& model, Algebra algebra,
-                                              KernelIsa isa = KernelIsa::Best);
+// time, all-revolute or mixed, more at run time; spatial: run time).
+ArticulatedBodyKernel articulated_body_kernel(const RobotModel& model, Algebra algebra);
 
 struct WorkspaceData {
   explicit WorkspaceData(const RobotModel& model)

@@ -109,37 +109,6 @@ TEST(ArticulatedBody, AgreesWithCompositeRigidBodyOnRandomSpatialModels) {
               worst.aba_vs_crba);
 }
 
-// The AVX kernels are the baseline kernels compiled for AVX without FMA: the
-// same IEEE operations in the same order, so the same bits.
-TEST(ArticulatedBody, AvxKernelsGiveBitIdenticalResults) {
-  if (!detail::avx_kernels_available()) GTEST_SKIP() << "no AVX kernels on this build or CPU";
-  std::mt19937_64 rng(26);
-  std::vector<ModelSpec> specs{paper_model_spec(3.0)};
-  for (int links : {1, 3, 4, 6}) specs.push_back(random_planar_spec(rng, links, 2.0));
-  for (int links : {1, 6, 12}) specs.push_back(random_spatial_spec(rng, links, 2.0));
-  for (const ModelSpec& spec : specs) {
-    const RobotModel model(spec);
-    Workspace ws(model);
-    for (Algebra algebra : {Algebra::Automatic, Algebra::Spatial}) {
-      for (int trial = 0; trial < 50; ++trial) {
-        const VecX q = random_configuration(rng, model);
-        const VecX v = random_vector(rng, model.nv(), 2.0);
-        const VecX torque = random_vector(rng, model.num_links(), 100.0);
-        const VecX baseline = detail::forward_dynamics(model, ws, q, v, torque, algebra,
-                                                       ForwardDynamicsMethod::ArticulatedBody,
-                                                       detail::KernelIsa::Baseline);
-        const VecX avx = detail::forward_dynamics(model, ws, q, v, torque, algebra,
-                                                  ForwardDynamicsMethod::ArticulatedBody,
-                                                  detail::KernelIsa::Avx);
-        for (Eigen::Index i = 0; i < baseline.size(); ++i) {
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(avx(i)), std::bit_cast<std::uint64_t>(baseline(i)))
-              << "nv = " << model.nv() << ", coordinate " << i;
-        }
-      }
-    }
-  }
-}
-
 // Inverse of forward with no mass matrix in between: RNEA(ABA(τ)) = [0, τ].
 TEST(ArticulatedBody, InverseDynamicsOfTheAbaAccelerationsGivesBackTheTorques) {
   std::mt19937_64 rng(23);
