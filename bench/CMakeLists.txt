@@ -2,7 +2,7 @@ file(GLOB FLOATARM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 foreach(source ${FLOATARM_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE floatarm_core floatarm_study benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE floatarm_core floatarm_study floatarm_http benchmark::benchmark)
   if(FLOATARM_WITH_MUJOCO)
     find_package(mujoco REQUIRED)
     target_link_libraries(${name} PRIVATE mujoco::mujoco)

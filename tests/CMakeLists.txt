@@ -23,6 +23,29 @@ target_compile_definitions(floatarm_server_tests PRIVATE
 add_dependencies(floatarm_server_tests floatarm)
 gtest_discover_tests(floatarm_server_tests DISCOVERY_TIMEOUT 60)
 
+# The SQLite store on temporary files.
+file(GLOB FLOATARM_STORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/store/*_test.cpp)
+if(FLOATARM_STORE_TESTS)
+  add_executable(floatarm_store_tests ${FLOATARM_STORE_TESTS})
+  target_link_libraries(floatarm_store_tests PRIVATE floatarm_store GTest::gtest_main)
+  target_include_directories(floatarm_store_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  gtest_discover_tests(floatarm_store_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# The HTTP API against a real `floatarm serve` process on an ephemeral port.
+file(GLOB FLOATARM_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.cpp)
+if(FLOATARM_API_TESTS)
+  add_executable(floatarm_api_tests ${FLOATARM_API_TESTS})
+  target_link_libraries(floatarm_api_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+    Threads::Threads GTest::gtest_main)
+  target_include_directories(floatarm_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(floatarm_api_tests PRIVATE
+    FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
+    FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(floatarm_api_tests floatarm)
+  gtest_discover_tests(floatarm_api_tests DISCOVERY_TIMEOUT 60)
+endif()
+
 if(FLOATARM_WITH_MUJOCO)
   find_package(mujoco REQUIRED)
   file(GLOB FLOATARM_MUJOCO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/*_test.cpp)
