@@ -64,35 +64,56 @@ Json scenario_result_to_json(const core::ScenarioResult& r, bool with_trajectory
   return out;
 }
 
+std::vector<std::string> scenario_trajectory_columns(const core::RobotModel& model) {
+  std::vector<std::string> columns = {"time_s", "movement"};
+  if (model.planar()) {
+    columns.insert(columns.end(), {"base_x_m", "base_y_m", "base_phi_rad"});
+  } else {
+    columns.insert(columns.end(),
+                   {"base_x_m", "base_y_m", "base_z_m", "base_qw", "base_qx", "base_qy", "base_qz"});
+  }
+  for (int i = 0; i < model.num_links(); ++i) {
+    const bool revolute = model.link(i).joint == core::JointType::Revolute;
+    const std::string unit = revolute ? "rad" : "m";
+    const std::string joint = "joint" + std::to_string(i);
+    columns.push_back(joint + "_q_desired_" + unit);
+    columns.push_back(joint + "_q_" + unit);
+    columns.push_back(joint + "_v_desired_" + unit + "_s");
+    columns.push_back(joint + "_v_" + unit + "_s");
+    columns.push_back(joint + "_torque_" + (revolute ? "Nm" : "N"));
+  }
+  columns.insert(columns.end(), {"end_effector_x_m", "end_effector_y_m", "end_effector_z_m"});
+  return columns;
+}
+
+std::vector<double> scenario_trajectory_row(const core::RobotModel& model,
+                                            const core::ScenarioSample& s) {
+  const int n = model.num_links();
+  const int base_coords = model.base_coords(), base_dofs = model.base_dofs();
+  std::vector<double> row = {s.time_s, static_cast<double>(s.movement)};
+  for (int k = 0; k < base_coords; ++k) row.push_back(s.q(k));
+  for (int i = 0; i < n; ++i) {
+    row.insert(row.end(), {s.joint_desired(i), s.q(base_coords + i), s.joint_velocity_desired(i),
+                           s.v(base_dofs + i), s.torque(i)});
+  }
+  row.insert(row.end(), {s.end_effector_m.x(), s.end_effector_m.y(), s.end_effector_m.z()});
+  return row;
+}
+
 void write_scenario_trajectory_csv(std::ostream& out, const core::ScenarioSpec& spec,
                                    const core::ScenarioResult& result) {
   const core::RobotModel model(spec.model);
-  const int n = model.num_links();
-  out << "time_s,movement";
-  if (model.planar()) {
-    out << ",base_x_m,base_y_m,base_phi_rad";
-  } else {
-    out << ",base_x_m,base_y_m,base_z_m,base_qw,base_qx,base_qy,base_qz";
-  }
-  for (int i = 0; i < n; ++i) {
-    const char* unit = model.link(i).joint == core::JointType::Revolute ? "rad" : "m";
-    const char* torque_unit = model.link(i).joint == core::JointType::Revolute ? "Nm" : "N";
-    out << ",joint" << i << "_q_desired_" << unit << ",joint" << i << "_q_" << unit << ",joint" << i
-        << "_v_desired_" << unit << "_s,joint" << i << "_v_" << unit << "_s,joint" << i << "_torque_"
-        << torque_unit;
-  }
-  out << ",end_effector_x_m,end_effector_y_m,end_effector_z_m\n";
-  const int base_coords = model.base_coords(), base_dofs = model.base_dofs();
-  for (const core::ScenarioSample& s : result.trajectory) {
-    out << format_number(s.time_s) << ',' << s.movement;
-    for (int k = 0; k < base_coords; ++k) out << ',' << format_number(s.q(k));
-    for (int i = 0; i < n; ++i) {
-      out << ',' << format_number(s.joint_desired(i)) << ',' << format_number(s.q(base_coords + i)) << ','
-          << format_number(s.joint_velocity_desired(i)) << ',' << format_number(s.v(base_dofs + i)) << ','
-          << format_number(s.torque(i));
+  const std::vector<std::string> columns = scenario_trajectory_columns(model);
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
+  out << '\n';
+  for (const core::ScenarioSample& sample : result.trajectory) {
+    const std::vector<double> row = scenario_trajectory_row(model, sample);
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) out << ',';
+      // The movement number is an integer column.
+      out << (c == 1 ? std::to_string(sample.movement) : format_number(row[c]));
     }
-    out << ',' << format_number(s.end_effector_m.x()) << ',' << format_number(s.end_effector_m.y()) << ','
-        << format_number(s.end_effector_m.z()) << '\n';
+    out << '\n';
   }
 }
 

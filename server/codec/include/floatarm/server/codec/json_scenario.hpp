@@ -7,7 +7,10 @@
 // the CLI (`floatarm run`) and, later, the HTTP API.
 
 #include <ostream>
+#include <string>
+#include <vector>
 
+#include "floatarm/core/robot_model.hpp"
 #include "floatarm/core/scenario.hpp"
 #include "floatarm/core/scenario_result.hpp"
 #include "floatarm/server/codec/json.hpp"
@@ -25,6 +28,10 @@ Json scenario_result_to_json(const core::ScenarioResult& result, bool with_traje
 
 // The sampled trajectory as CSV (columns in docs/scenario.md); `model` sets
 // the base columns (planar: x, y, φ; spatial: x, y, z and the quaternion).
+// The trajectory table: its columns (as above) and one row of values per sample.
+std::vector<std::string> scenario_trajectory_columns(const core::RobotModel& model);
+std::vector<double> scenario_trajectory_row(const core::RobotModel& model,
+                                            const core::ScenarioSample& sample);
 void write_scenario_trajectory_csv(std::ostream& out, const core::ScenarioSpec& spec,
                                    const core::ScenarioResult& result);
 
