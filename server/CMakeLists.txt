@@ -22,7 +22,7 @@ target_link_libraries(floatarm_service PUBLIC floatarm_store floatarm_codec floa
 
 # floatarm_http: the REST API (cpp-httplib) over the services, and the static dashboard.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # GLOBAL: tests/ links it too
 file(GLOB FLOATARM_HTTP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/src/*.cpp)
 add_library(floatarm_http STATIC ${FLOATARM_HTTP_SOURCES})
 target_include_directories(floatarm_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/http/include)
