@@ -1,0 +1,208 @@
+// A study through HTTP: a 4-point training grid, 5 BOBYQA evaluations; the
+// evaluations read incrementally with ?after=N, the best against the minimum
+// of the evaluations, the result (paper against fitted), and the evaluation
+// sequence against the CLI's run of the same document (NLopt is deterministic).
+
+#include <limits>
+#include <set>
+
+#include "api_fixture.hpp"
+
+namespace floatarm::apitest {
+namespace {
+
+constexpr int kMaxEval = 5;
+
+Json tiny_study() {
+  return Json::parse(R"({
+    "training": {
+      "base": {"movement_time_s": 5, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[1, 1], [-1, 2], [0.5, 1.5], [-0.5, 1]]}
+    },
+    "validation": {
+      "base": {"movement_time_s": 5, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[0.5, 1.5]]}
+    },
+    "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
+    "objective": {"error": "first_movement", "statistic": "mean"},
+    "optimizer": {"algorithm": "BOBYQA", "maxeval": 5},
+    "threads": 1
+  })");
+}
+
+// docs/api.md: an evaluation's "objective" is its value. Tolerates the CLI's
+// {"value": ...} form (reported as a failure) so the rest of the test runs.
+double objective_of(Json& item) {
+  Json& o = item["objective"];
+  if (o.is_number()) return o.get<double>();
+  ADD_FAILURE() << "evaluation objective is not a number: " << item.dump();
+  if (o.is_object() && o["value"].is_number()) return o["value"].get<double>();
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+class Studies : public ApiTest {};
+
+TEST_F(Studies, TinyStudyIncrementalEvaluationsAndResult) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  const fs::path file = write("study.json", doc.dump(2));
+
+  const Reply posted = http.post("/api/v1/studies", doc);
+  ASSERT_EQ(posted.status, 202) << posted.describe();
+  Json accepted = posted.json();
+  const std::string url = url_of("studies", accepted["id"]);
+  EXPECT_EQ(posted.header("Location"), url);
+  EXPECT_EQ(accepted["url"], url);
+
+  // Read the evaluations as they come: each page continues the last.
+  std::vector<Json> seen;
+  std::optional<long long> after;
+  Json study;
+  const auto deadline = Clock::now() + 90s;
+  bool finished = false;
+  while (Clock::now() < deadline) {
+    const bool was_final = finished;
+    const Reply s = http.get(url);
+    ASSERT_EQ(s.status, 200) << s.describe();
+    study = s.json();
+    finished = is_final_state(study["state"].get<std::string>());
+    const std::string query =
+        after ? url + "/evaluations?after=" + std::to_string(*after) : url + "/evaluations";
+    const Reply page = http.get(query);
+    ASSERT_EQ(page.status, 200) << query << ": " << page.describe();
+    Json p = page.json();
+    ASSERT_TRUE(p["items"].is_array()) << page.body;
+    for (Json& item : p["items"]) {
+      const long long index = item["index"].get<long long>();
+      const long long want = seen.empty() ? 0 : seen.back()["index"].get<long long>() + 1;
+      EXPECT_EQ(index, want) << "a gap or a duplicate after " << (after ? *after : -1);
+      seen.push_back(item);
+    }
+    if (!seen.empty()) {
+      EXPECT_EQ(p["next_after"], seen.back()["index"]) << page.body;
+      after = p["next_after"].get<long long>();
+    }
+    if (was_final) break;  // one more page after the final state
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(finished) << study.dump();
+  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  expect_ordered_timestamps(study);
+  EXPECT_EQ(study["attempts"], 1);
+  EXPECT_EQ(study["maxeval"], kMaxEval);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(study["evaluations"], seen.size());
+  EXPECT_LE(seen.size(), static_cast<std::size_t>(kMaxEval));
+
+  // ?after at the end: nothing new.
+  {
+    Json p = http.get(url + "/evaluations?after=" + std::to_string(*after)).json();
+    EXPECT_TRUE(p["items"].empty()) << p.dump();
+    EXPECT_EQ(p["next_after"], *after) << p.dump();
+  }
+  // The whole list at once is what the pages gave.
+  {
+    Json all = http.get(url + "/evaluations").json();
+    ASSERT_EQ(all["items"].size(), seen.size());
+    for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(all["items"][i], seen[i]);
+    Json tail = http.get(url + "/evaluations?after=1&limit=2").json();
+    ASSERT_EQ(tail["items"].size(), std::min<std::size_t>(2, seen.size() - 2));
+    EXPECT_EQ(tail["items"][0]["index"], 2);
+  }
+
+  // best_objective = min over the successful evaluations (the first on a tie).
+  double best = std::numeric_limits<double>::infinity();
+  long long best_index = -1;
+  for (Json& e : seen) {
+    ASSERT_TRUE(e["coefficients"].is_object()) << e.dump();
+    EXPECT_TRUE(e["coefficients"].contains("a0") && e["coefficients"].contains("a1")) << e.dump();
+    EXPECT_TRUE(e.contains("components")) << e.dump();
+    EXPECT_EQ(e["phase"], 0);
+    if (e["failed"].get<bool>()) continue;
+    const double v = objective_of(e);
+    if (v < best) {
+      best = v;
+      best_index = e["index"].get<long long>();
+    }
+  }
+  ASSERT_GE(best_index, 0) << "no successful evaluation";
+  EXPECT_EQ(study["best_objective"].get<double>(), best);
+  ASSERT_TRUE(study["best"].is_object()) << study.dump();
+  EXPECT_EQ(study["best"]["index"], best_index);
+
+  Json& c = study["coefficients"];
+  EXPECT_EQ(c["names"], Json({"a0", "a1"}));
+  EXPECT_EQ(c["paper"], Json({55.0, 35.0}));
+  EXPECT_EQ(c["start"], Json({55.0, 35.0}));
+  EXPECT_EQ(c["lower"], Json({40.0, 0.0}));
+  EXPECT_EQ(c["upper"], Json({70.0, 35.0}));
+  ASSERT_TRUE(c["best"].is_array()) << c.dump();
+  EXPECT_EQ(c["best"][0], seen[static_cast<std::size_t>(best_index)]["coefficients"]["a0"]);
+  EXPECT_EQ(c["best"][1], seen[static_cast<std::size_t>(best_index)]["coefficients"]["a1"]);
+
+  // The result: paper against fitted. The start is the paper's values, so the
+  // paper's training objective is evaluation 0's and the fitted one the best.
+  Json& result = study["result"];
+  ASSERT_TRUE(result.is_object()) << study.dump();
+  EXPECT_EQ(result["training"]["paper"]["objective"]["value"].get<double>(), objective_of(seen[0]));
+  EXPECT_EQ(result["training"]["fitted"]["objective"]["value"].get<double>(), best);
+  EXPECT_LE(best, objective_of(seen[0]));
+  EXPECT_TRUE(result["validation"]["paper"]["objective"]["value"].is_number()) << result.dump();
+  EXPECT_TRUE(result["validation"]["fitted"]["objective"]["value"].is_number()) << result.dump();
+  EXPECT_EQ(result["evaluations"], seen.size());
+
+  // The CLI's run of the same document asks for the same coefficients.
+  const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(),
+                              file.string()});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  Json expected = Json::parse(read_file(dir_ / "cli.json"));
+  ASSERT_EQ(expected["evaluation_records"].size(), seen.size());
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    Json& e = expected["evaluation_records"][i];
+    EXPECT_EQ(seen[i]["coefficients"], e["coefficients"]) << "evaluation " << i;
+    EXPECT_EQ(objective_of(seen[i]), e["objective"]["value"].get<double>()) << "evaluation " << i;
+  }
+  EXPECT_EQ(result["fitted_coefficients"], expected["fitted_coefficients"]);
+  EXPECT_EQ(result["result"], expected["result"]);
+
+  // The list, and a conflict on cancelling a finished study.
+  Json list = http.get("/api/v1/studies").json();
+  EXPECT_EQ(list["total"], 1);
+  ASSERT_EQ(list["items"].size(), 1u);
+  for (const char* key : {"id", "state", "created_at", "started_at", "finished_at", "attempts",
+                          "evaluations", "maxeval", "best_objective"}) {
+    EXPECT_TRUE(list["items"][0].contains(key)) << key;
+  }
+  EXPECT_EQ(list["items"][0]["best_objective"], study["best_objective"]);
+  EXPECT_TRUE(is_error(http.post(url + "/cancel", ""), 409, std::nullopt));
+}
+
+TEST_F(Studies, CancelKeepsTheBestSoFar) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  doc["optimizer"]["maxeval"] = 400;
+  doc["training"]["base"]["movement_time_s"] = 30;  // slower evaluations
+  Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id"));
+  const std::string url = url_of("studies", accepted["id"]);
+  // Wait for a first evaluation, then cancel.
+  auto [first, got] = poll_until(
+      [&] { return http.get(url + "/evaluations").json(); },
+      [](Json& p) { return p["items"].is_array() && !p["items"].empty(); }, 60s);
+  ASSERT_TRUE(got) << first.dump();
+  const Reply cancel = http.post(url + "/cancel", "");
+  ASSERT_EQ(cancel.status, 200) << cancel.describe();
+  auto [study, final] = wait_for_state(http, url, 60s);
+  ASSERT_TRUE(final) << study.dump();
+  EXPECT_EQ(study["state"], "cancelled") << study.dump();
+  EXPECT_LT(study["evaluations"].get<int>(), 400);
+  EXPECT_GE(study["evaluations"].get<int>(), 1);
+  EXPECT_TRUE(study["best"].is_object()) << "the best so far is kept: " << study.dump();
+  EXPECT_TRUE(study["best_objective"].is_number()) << study.dump();
+  EXPECT_TRUE(is_error(http.post(url + "/cancel", ""), 409, std::nullopt));
+}
+
+}  // namespace
+}  // namespace floatarm::apitest
