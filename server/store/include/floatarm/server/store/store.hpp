@@ -240,6 +240,9 @@ class Store {
                          std::optional<double> best_objective, const std::string& best_json);
   void discard_evaluations_from(std::int64_t study_id, std::uint64_t index);
   bool finish_study(std::int64_t id, const std::string& worker, const StudyOutcome& outcome);
+  // A study interrupted by a clean shutdown: back to queued with this attempt
+  // not counted (it did not fail), its evaluations kept for the resume.
+  bool release_study(std::int64_t id, const std::string& worker);
   bool study_cancel_requested(std::int64_t id);
   std::optional<StudyRow> study(std::int64_t id);
   PageOf<StudyRow> studies(std::optional<State> state, Page page);  // newest first

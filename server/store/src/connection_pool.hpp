@@ -1,0 +1,59 @@
+#pragma once
+// Connections to one file, one per concurrently calling thread: a SQLite
+// connection must not be used by two threads at once (opened NOMUTEX), and
+// opening one per call would redo the pragmas and lose the statement cache.
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "sqlite_connection.hpp"
+
+namespace floatarm::server::store {
+
+class ConnectionPool {
+ public:
+  explicit ConnectionPool(std::string path) : path_(std::move(path)) {}
+
+  // A connection held by the caller until the lease ends.
+  class Lease {
+   public:
+    Lease(ConnectionPool& pool, std::unique_ptr<sqlite::Connection> connection)
+        : pool_(pool), connection_(std::move(connection)) {}
+    ~Lease() { pool_.release(std::move(connection_)); }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    sqlite::Connection& operator*() { return *connection_; }
+    sqlite::Connection* operator->() { return connection_.get(); }
+
+   private:
+    ConnectionPool& pool_;
+    std::unique_ptr<sqlite::Connection> connection_;
+  };
+
+  // An idle connection, or a new one when every connection is in use.
+  Lease acquire() {
+    {
+      std::lock_guard lock(mutex_);
+      if (!idle_.empty()) {
+        auto connection = std::move(idle_.back());
+        idle_.pop_back();
+        return Lease(*this, std::move(connection));
+      }
+    }
+    // Opened outside the lock: other threads need not wait for the pragmas.
+    return Lease(*this, std::make_unique<sqlite::Connection>(path_));
+  }
+
+ private:
+  void release(std::unique_ptr<sqlite::Connection> connection) {
+    std::lock_guard lock(mutex_);
+    idle_.push_back(std::move(connection));
+  }
+
+  std::string path_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<sqlite::Connection>> idle_;
+};
+
+}  // namespace floatarm::server::store

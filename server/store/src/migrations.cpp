@@ -1,0 +1,218 @@
+// Every schema change of the store, in order. Never edit a migration that has
+// shipped: append a new one, so files written by older builds upgrade.
+#include "migrations.hpp"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace floatarm::server::store {
+namespace {
+
+// Migration 1: the initial schema.
+//
+// States are stored as their names (CHECKed) so the file reads well in the
+// sqlite3 shell. Doubles that are not finite are NULL (SQLite has no NaN).
+// Indices are chosen for the hot statements:
+// - claims: (state, id) for jobs and studies, (sweep_id, state, point_index)
+//   for points, so each claim is one index seek;
+// - point filters: one index per leading filter column after sweep_id; each
+//   holds the other filter columns, the state and point_index, so a filtered
+//   COUNT(*) and the page's index list are read from the index alone;
+// - queued_units(): queue_totals, kept by triggers on jobs and studies, plus
+//   the counters of the sweeps that are not final (few rows).
+constexpr std::string_view kInitialSchema = R"sql(
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY,
+  state TEXT NOT NULL DEFAULT 'queued'
+    CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  spec_json TEXT NOT NULL,
+  created_ms INTEGER NOT NULL,
+  started_ms INTEGER NOT NULL DEFAULT 0,
+  finished_ms INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  worker TEXT NOT NULL DEFAULT '',
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  error TEXT NOT NULL DEFAULT '',
+  error_field TEXT NOT NULL DEFAULT '',
+  summary_json TEXT NOT NULL DEFAULT '',
+  result_json TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX jobs_by_state ON jobs (state, id);
+
+CREATE TABLE job_trajectories (
+  job_id INTEGER PRIMARY KEY REFERENCES jobs (id) ON DELETE CASCADE,
+  body TEXT NOT NULL
+);
+
+CREATE TABLE sweeps (
+  id INTEGER PRIMARY KEY,
+  state TEXT NOT NULL DEFAULT 'queued'
+    CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  spec_json TEXT NOT NULL,
+  total_points INTEGER NOT NULL,
+  created_ms INTEGER NOT NULL,
+  started_ms INTEGER NOT NULL DEFAULT 0,
+  finished_ms INTEGER NOT NULL DEFAULT 0,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  -- Points per state, changed in the transaction that changes the points.
+  queued INTEGER NOT NULL DEFAULT 0,
+  running INTEGER NOT NULL DEFAULT 0,
+  succeeded INTEGER NOT NULL DEFAULT 0,
+  failed INTEGER NOT NULL DEFAULT 0,
+  cancelled INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX sweeps_by_state ON sweeps (state, id);
+
+CREATE TABLE sweep_points (
+  sweep_id INTEGER NOT NULL REFERENCES sweeps (id) ON DELETE CASCADE,
+  point_index INTEGER NOT NULL,
+  mass_ratio REAL,
+  target_x_m REAL,
+  target_y_m REAL,
+  target_z_m REAL,
+  schedule_index INTEGER NOT NULL,
+  state TEXT NOT NULL DEFAULT 'queued'
+    CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  attempts INTEGER NOT NULL DEFAULT 0,
+  worker TEXT NOT NULL DEFAULT '',
+  started_ms INTEGER NOT NULL DEFAULT 0,
+  finished_ms INTEGER NOT NULL DEFAULT 0,
+  error TEXT NOT NULL DEFAULT '',
+  error_field TEXT NOT NULL DEFAULT '',
+  termination TEXT NOT NULL DEFAULT '',
+  final_error_m REAL,
+  errors_cm_json TEXT NOT NULL DEFAULT '',
+  movements_json TEXT NOT NULL DEFAULT '',
+  servos INTEGER NOT NULL DEFAULT 0,
+  num_updates INTEGER NOT NULL DEFAULT 0,
+  energy_j REAL,
+  wall_time_s REAL,
+  cached INTEGER NOT NULL DEFAULT 0,
+  PRIMARY KEY (sweep_id, point_index)
+);
+CREATE INDEX sweep_points_by_state ON sweep_points (sweep_id, state, point_index);
+CREATE INDEX sweep_points_by_mass_ratio ON sweep_points
+  (sweep_id, mass_ratio, target_x_m, target_y_m, schedule_index, state, point_index);
+CREATE INDEX sweep_points_by_target ON sweep_points
+  (sweep_id, target_x_m, target_y_m, mass_ratio, schedule_index, state, point_index);
+CREATE INDEX sweep_points_by_target_y ON sweep_points
+  (sweep_id, target_y_m, mass_ratio, schedule_index, state, point_index);
+CREATE INDEX sweep_points_by_schedule ON sweep_points
+  (sweep_id, schedule_index, mass_ratio, state, point_index);
+
+CREATE TABLE studies (
+  id INTEGER PRIMARY KEY,
+  state TEXT NOT NULL DEFAULT 'queued'
+    CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  spec_json TEXT NOT NULL,
+  created_ms INTEGER NOT NULL,
+  started_ms INTEGER NOT NULL DEFAULT 0,
+  finished_ms INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  worker TEXT NOT NULL DEFAULT '',
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  evaluations INTEGER NOT NULL DEFAULT 0,
+  maxeval INTEGER NOT NULL DEFAULT 0,
+  best_objective REAL,
+  best_json TEXT NOT NULL DEFAULT '',
+  result_json TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '',
+  error_field TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX studies_by_state ON studies (state, id);
+
+CREATE TABLE study_evaluations (
+  study_id INTEGER NOT NULL REFERENCES studies (id) ON DELETE CASCADE,
+  eval_index INTEGER NOT NULL,
+  phase INTEGER NOT NULL,
+  coefficients_json TEXT NOT NULL,
+  objective REAL,
+  components_json TEXT NOT NULL,
+  wall_time_s REAL,
+  failed INTEGER NOT NULL,
+  message TEXT NOT NULL,
+  PRIMARY KEY (study_id, eval_index)
+) WITHOUT ROWID;
+
+-- Queued and running jobs and studies, so queued_units() (run on every
+-- submission) reads two rows instead of counting a long queue.
+CREATE TABLE queue_totals (
+  kind TEXT PRIMARY KEY,
+  queued INTEGER NOT NULL DEFAULT 0,
+  running INTEGER NOT NULL DEFAULT 0
+);
+INSERT INTO queue_totals (kind) VALUES ('job'), ('study');
+
+CREATE TRIGGER jobs_totals_insert AFTER INSERT ON jobs BEGIN
+  UPDATE queue_totals SET queued = queued + (NEW.state = 'queued'),
+                          running = running + (NEW.state = 'running') WHERE kind = 'job';
+END;
+CREATE TRIGGER jobs_totals_update AFTER UPDATE OF state ON jobs
+WHEN OLD.state <> NEW.state BEGIN
+  UPDATE queue_totals
+    SET queued = queued + (NEW.state = 'queued') - (OLD.state = 'queued'),
+        running = running + (NEW.state = 'running') - (OLD.state = 'running')
+    WHERE kind = 'job';
+END;
+CREATE TRIGGER jobs_totals_delete AFTER DELETE ON jobs BEGIN
+  UPDATE queue_totals SET queued = queued - (OLD.state = 'queued'),
+                          running = running - (OLD.state = 'running') WHERE kind = 'job';
+END;
+CREATE TRIGGER studies_totals_insert AFTER INSERT ON studies BEGIN
+  UPDATE queue_totals SET queued = queued + (NEW.state = 'queued'),
+                          running = running + (NEW.state = 'running') WHERE kind = 'study';
+END;
+CREATE TRIGGER studies_totals_update AFTER UPDATE OF state ON studies
+WHEN OLD.state <> NEW.state BEGIN
+  UPDATE queue_totals
+    SET queued = queued + (NEW.state = 'queued') - (OLD.state = 'queued'),
+        running = running + (NEW.state = 'running') - (OLD.state = 'running')
+    WHERE kind = 'study';
+END;
+CREATE TRIGGER studies_totals_delete AFTER DELETE ON studies BEGIN
+  UPDATE queue_totals SET queued = queued - (OLD.state = 'queued'),
+                          running = running - (OLD.state = 'running') WHERE kind = 'study';
+END;
+)sql";
+
+constexpr std::array<std::string_view, 1> kMigrations = {kInitialSchema};
+
+int user_version(sqlite::Connection& connection) {
+  auto statement = connection.prepare("PRAGMA user_version");
+  statement->step();
+  return statement->column_int(0);
+}
+
+[[noreturn]] void refuse_newer(const sqlite::Connection& connection, int version) {
+  throw std::runtime_error("the database has schema version " + std::to_string(version) +
+                           " but this floatarm knows versions up to " +
+                           std::to_string(latest_schema_version()) +
+                           "; use a newer floatarm (" + connection.path() + ")");
+}
+
+}  // namespace
+
+std::span<const std::string_view> migrations() { return kMigrations; }
+
+int latest_schema_version() { return static_cast<int>(kMigrations.size()); }
+
+int migrate(sqlite::Connection& connection) {
+  const int latest = latest_schema_version();
+  // Read without the write lock first: opening an up-to-date file writes nothing.
+  int version = user_version(connection);
+  if (version == latest) return version;
+  if (version > latest) refuse_newer(connection, version);
+  sqlite::Transaction transaction(connection);
+  version = user_version(connection);  // another process may have migrated meanwhile
+  if (version > latest) refuse_newer(connection, version);
+  for (int next = version + 1; next <= latest; ++next) {
+    connection.exec(kMigrations[static_cast<std::size_t>(next - 1)]);
+  }
+  // PRAGMA takes no bound parameters; the value is our own integer.
+  connection.exec("PRAGMA user_version = " + std::to_string(latest));
+  transaction.commit();
+  return latest;
+}
+
+}  // namespace floatarm::server::store

@@ -1,0 +1,158 @@
+// Reading sweeps and their points: lists, one sweep, and the filtered pages
+// of points the results view pages through.
+#include <cmath>
+#include <string>
+
+#include "rows.hpp"
+#include "store_impl.hpp"
+
+namespace floatarm::server::store {
+namespace {
+
+constexpr double kMassRatioRelativeTolerance = 1e-9;
+constexpr double kTargetToleranceM = 1e-9;
+
+// The WHERE clause of a point filter (parameters from ?4 on; ?1 is the
+// sweep, ?2 and ?3 the page) and the index that answers it. The index is
+// chosen here rather than by the planner, which without statistics prefers
+// the state index even when a target or mass-ratio index reads 10 times fewer
+// entries. Each filter index holds every filter column, the state and
+// point_index, so both the count and the page's index list are index-only.
+struct FilterSql {
+  std::string index;
+  std::string where;
+};
+
+FilterSql filter_sql(const PointFilter& filter) {
+  FilterSql sql;
+  if (filter.target_x_m) sql.index = "sweep_points_by_target";
+  else if (filter.mass_ratio) sql.index = "sweep_points_by_mass_ratio";
+  else if (filter.target_y_m) sql.index = "sweep_points_by_target_y";
+  else if (filter.schedule_index) sql.index = "sweep_points_by_schedule";
+  else if (filter.state) sql.index = "sweep_points_by_state";
+  sql.where = "sweep_id = ?1";
+  if (filter.state) sql.where += " AND state = ?4";
+  if (filter.mass_ratio) sql.where += " AND mass_ratio BETWEEN ?5 AND ?6";
+  if (filter.target_x_m) sql.where += " AND target_x_m BETWEEN ?7 AND ?8";
+  if (filter.target_y_m) sql.where += " AND target_y_m BETWEEN ?9 AND ?10";
+  if (filter.schedule_index) sql.where += " AND schedule_index = ?11";
+  return sql;
+}
+
+void bind_filter(sqlite::Statement& statement, std::int64_t sweep_id, const PointFilter& filter) {
+  statement.bind(1, sweep_id);
+  if (filter.state) statement.bind(4, to_string(*filter.state));
+  if (filter.mass_ratio) {
+    const double tolerance = kMassRatioRelativeTolerance * std::abs(*filter.mass_ratio);
+    statement.bind(5, *filter.mass_ratio - tolerance).bind(6, *filter.mass_ratio + tolerance);
+  }
+  if (filter.target_x_m) {
+    statement.bind(7, *filter.target_x_m - kTargetToleranceM)
+        .bind(8, *filter.target_x_m + kTargetToleranceM);
+  }
+  if (filter.target_y_m) {
+    statement.bind(9, *filter.target_y_m - kTargetToleranceM)
+        .bind(10, *filter.target_y_m + kTargetToleranceM);
+  }
+  if (filter.schedule_index) statement.bind(11, *filter.schedule_index);
+}
+
+bool filters_beyond_state(const PointFilter& filter) {
+  return filter.mass_ratio || filter.target_x_m || filter.target_y_m || filter.schedule_index;
+}
+
+std::uint64_t count_in_state(const PointCounts& counts, State state) {
+  switch (state) {
+    case State::Queued: return counts.queued;
+    case State::Running: return counts.running;
+    case State::Succeeded: return counts.succeeded;
+    case State::Failed: return counts.failed;
+    case State::Cancelled: return counts.cancelled;
+  }
+  return 0;
+}
+
+std::optional<SweepRow> read_sweep_by_id(sqlite::Connection& connection, std::int64_t id) {
+  auto query =
+      connection.prepare(std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?1");
+  query->bind(1, id);
+  if (!query->step()) return std::nullopt;
+  return read_sweep(*query);
+}
+
+}  // namespace
+
+std::optional<SweepRow> Store::sweep(std::int64_t id) {
+  auto connection = impl_->pool.acquire();
+  return read_sweep_by_id(*connection, id);
+}
+
+PageOf<SweepRow> Store::sweeps(std::optional<State> state, Page page) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction snapshot(*connection, sqlite::Transaction::Mode::Deferred);
+  PageOf<SweepRow> result;
+  const std::string where = state ? " WHERE state = ?1" : "";
+  {
+    auto query = connection->prepare(std::string("SELECT ") + kSweepColumns + " FROM sweeps" +
+                                     where + " ORDER BY id DESC LIMIT ?2 OFFSET ?3");
+    if (state) query->bind(1, to_string(*state));
+    query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
+    while (query->step()) result.items.push_back(read_sweep(*query));
+  }
+  {
+    auto count = connection->prepare("SELECT COUNT(*) FROM sweeps" + where);
+    if (state) count->bind(1, to_string(*state));
+    count->step();
+    result.total = count->column_uint64(0);
+  }
+  snapshot.commit();
+  return result;
+}
+
+PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter, Page page) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction snapshot(*connection, sqlite::Transaction::Mode::Deferred);
+  PageOf<PointRow> result;
+  const auto sweep = read_sweep_by_id(*connection, sweep_id);
+  if (!sweep) return result;
+  const FilterSql sql = filter_sql(filter);
+  const std::string indexed_by = sql.index.empty() ? "" : " INDEXED BY " + sql.index;
+  {
+    // The page's indices come from the filter index alone; only the page's
+    // rows are then read from the table.
+    auto query = connection->prepare(
+        std::string("SELECT ") + kPointColumns +
+        " FROM sweep_points WHERE sweep_id = ?1 AND point_index IN "
+        "(SELECT point_index FROM sweep_points" + indexed_by + " WHERE " + sql.where +
+        " ORDER BY point_index LIMIT ?2 OFFSET ?3) ORDER BY point_index");
+    bind_filter(*query, sweep_id, filter);
+    query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
+    while (query->step()) result.items.push_back(read_point(*query));
+  }
+  if (!filters_beyond_state(filter)) {
+    // The sweep's counters answer in O(1).
+    result.total = filter.state ? count_in_state(sweep->counts, *filter.state)
+                                : sweep->counts.total();
+  } else {
+    auto count = connection->prepare("SELECT COUNT(*) FROM sweep_points" + indexed_by +
+                                     " WHERE " + sql.where);
+    bind_filter(*count, sweep_id, filter);
+    count->step();
+    result.total = count->column_uint64(0);
+  }
+  snapshot.commit();
+  return result;
+}
+
+std::vector<PointRow> Store::finished_points(std::int64_t sweep_id) {
+  auto connection = impl_->pool.acquire();
+  auto query = connection->prepare(std::string("SELECT ") + kPointColumns +
+                                   " FROM sweep_points WHERE sweep_id = ?1 "
+                                   "AND state IN ('succeeded', 'failed') ORDER BY point_index");
+  query->bind(1, sweep_id);
+  std::vector<PointRow> rows;
+  while (query->step()) rows.push_back(read_point(*query));
+  return rows;
+}
+
+}  // namespace floatarm::server::store

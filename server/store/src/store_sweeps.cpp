@@ -1,0 +1,177 @@
+// Sweeps and their points: submission, claims, results and cancellation.
+// Every statement that moves points between states changes the sweep's
+// counters in the same transaction.
+#include <stdexcept>
+#include <string>
+
+#include "rows.hpp"
+#include "store_impl.hpp"
+
+namespace floatarm::server::store {
+
+std::int64_t Store::insert_sweep(const std::string& spec_json,
+                                 const std::vector<NewPoint>& points) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);
+  const TimeMs now = now_ms();
+  std::int64_t id = 0;
+  {
+    auto insert = connection->prepare(
+        "INSERT INTO sweeps (spec_json, total_points, created_ms, queued) "
+        "VALUES (?1, ?2, ?3, ?2) RETURNING id");
+    insert->bind(1, spec_json).bind(2, static_cast<std::uint64_t>(points.size())).bind(3, now);
+    insert->step();
+    id = insert->column_int64(0);
+  }
+  {
+    auto insert = connection->prepare(
+        "INSERT INTO sweep_points (sweep_id, point_index, mass_ratio, target_x_m, target_y_m, "
+        "target_z_m, schedule_index) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    for (const NewPoint& point : points) {
+      insert->bind(1, id)
+          .bind(2, point.index)
+          .bind(3, point.mass_ratio)
+          .bind(4, point.target_x_m)
+          .bind(5, point.target_y_m)
+          .bind(6, point.target_z_m)
+          .bind(7, point.schedule_index)
+          .run();
+      insert->reset();
+    }
+  }
+  settle_sweep(*connection, id, now);  // a sweep without points is done at once
+  transaction.commit();
+  return id;
+}
+
+std::vector<std::int64_t> Store::sweeps_with_queued_points() {
+  auto connection = impl_->pool.acquire();
+  auto query = connection->prepare(
+      "SELECT id FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
+      "AND cancel_requested = 0 ORDER BY id");
+  std::vector<std::int64_t> ids;
+  while (query->step()) ids.push_back(query->column_int64(0));
+  return ids;
+}
+
+std::optional<PointRow> Store::claim_point(std::int64_t sweep_id, const std::string& worker) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);
+  const TimeMs now = now_ms();
+  std::optional<PointRow> claimed;
+  {
+    // One statement, one index seek on (sweep_id, state, point_index).
+    auto claim = connection->prepare(
+        std::string("UPDATE sweep_points SET state = 'running', attempts = attempts + 1, "
+                    "worker = ?2, started_ms = ?3 "
+                    "WHERE rowid = (SELECT rowid FROM sweep_points WHERE sweep_id = ?1 "
+                    "AND state = 'queued' ORDER BY point_index LIMIT 1) RETURNING ") +
+        kPointColumns);
+    claim->bind(1, sweep_id).bind(2, worker).bind(3, now);
+    if (claim->step()) claimed = read_point(*claim);
+  }
+  if (!claimed) return std::nullopt;  // nothing written: the rollback is free
+  CountDelta delta;
+  delta.add(State::Queued, -1);
+  delta.add(State::Running, 1);
+  apply_counts(*connection, sweep_id, delta);
+  {
+    auto start = connection->prepare(
+        "UPDATE sweeps SET state = 'running', started_ms = ?2 WHERE id = ?1 AND state = 'queued'");
+    start->bind(1, sweep_id).bind(2, now).run();
+  }
+  transaction.commit();
+  return claimed;
+}
+
+std::uint64_t Store::finish_points(std::int64_t sweep_id, const std::string& worker,
+                                   const std::vector<PointOutcome>& outcomes) {
+  for (const PointOutcome& outcome : outcomes) {
+    if (outcome.state != State::Succeeded && outcome.state != State::Failed) {
+      throw std::logic_error("finish_points: an outcome must be succeeded or failed");
+    }
+  }
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);
+  const TimeMs now = now_ms();
+  CountDelta delta;
+  {
+    // Only a point running under this worker changes: a late or repeated
+    // result is dropped.
+    auto finish = connection->prepare(
+        "UPDATE sweep_points SET state = ?4, finished_ms = ?5, error = ?6, error_field = ?7, "
+        "termination = ?8, final_error_m = ?9, errors_cm_json = ?10, movements_json = ?11, "
+        "servos = ?12, num_updates = ?13, energy_j = ?14, wall_time_s = ?15, cached = ?16 "
+        "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
+    for (const PointOutcome& outcome : outcomes) {
+      const PointSummary& summary = outcome.summary;
+      finish->bind(1, sweep_id)
+          .bind(2, outcome.index)
+          .bind(3, worker)
+          .bind(4, to_string(outcome.state))
+          .bind(5, now)
+          .bind(6, outcome.error)
+          .bind(7, outcome.error_field)
+          .bind(8, summary.termination)
+          .bind(9, summary.final_error_m)
+          .bind(10, summary.errors_cm_json)
+          .bind(11, summary.movements_json)
+          .bind(12, summary.servos)
+          .bind(13, summary.num_updates)
+          .bind(14, summary.energy_J)
+          .bind(15, summary.wall_time_s)
+          .bind(16, summary.cached ? 1 : 0)
+          .run();
+      if (connection->changes() > 0) {
+        delta.add(State::Running, -1);
+        delta.add(outcome.state, 1);
+      }
+      finish->reset();
+    }
+  }
+  const auto changed = static_cast<std::uint64_t>(-delta.running);
+  if (changed == 0) return 0;
+  apply_counts(*connection, sweep_id, delta);
+  settle_sweep(*connection, sweep_id, now);
+  transaction.commit();
+  return changed;
+}
+
+CancelResult Store::cancel_sweep(std::int64_t id) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);
+  CancelResult result;
+  {
+    auto query = connection->prepare("SELECT state FROM sweeps WHERE id = ?1");
+    query->bind(1, id);
+    if (!query->step()) return result;
+    result.found = true;
+    result.state = read_state(*query, 0);
+  }
+  if (is_final(result.state)) {
+    result.conflict = true;
+    return result;
+  }
+  const TimeMs now = now_ms();
+  CountDelta delta;
+  {
+    auto cancel = connection->prepare(
+        "UPDATE sweep_points SET state = 'cancelled', finished_ms = ?2 "
+        "WHERE sweep_id = ?1 AND state = 'queued'");
+    cancel->bind(1, id).bind(2, now).run();
+    const std::int64_t cancelled = connection->changes();
+    delta.add(State::Queued, -cancelled);
+    delta.add(State::Cancelled, cancelled);
+  }
+  apply_counts(*connection, id, delta);
+  {
+    auto request = connection->prepare("UPDATE sweeps SET cancel_requested = 1 WHERE id = ?1");
+    request->bind(1, id).run();
+  }
+  // Ends now unless points are running; their finish_points ends it later.
+  if (settle_sweep(*connection, id, now)) result.state = State::Cancelled;
+  transaction.commit();
+  return result;
+}
+
+}  // namespace floatarm::server::store

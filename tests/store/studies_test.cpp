@@ -1,0 +1,183 @@
+// Studies: claims, evaluations (append, idempotent re-append, refusal,
+// discard, paging), finishing, cancellation, release.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "store_test_support.hpp"
+
+namespace floatarm::server::store {
+namespace {
+
+using testing::TempFolder;
+
+EvaluationRow evaluation(std::uint64_t index, double objective) {
+  EvaluationRow row;
+  row.index = index;
+  row.phase = index < 2 ? 0 : 1;
+  row.coefficients_json = "[" + std::to_string(index) + ",2]";
+  row.objective = objective;
+  row.components_json = "{\"training\":1}";
+  row.wall_time_s = 0.5;
+  row.message = index == 3 ? "diverged" : "";
+  row.failed = index == 3;
+  return row;
+}
+
+class StoreStudies : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    store_ = std::make_unique<Store>(folder_.file("studies.db"));
+    study_ = store_->insert_study("{\"maxeval\":20}", 20);
+  }
+  void append(std::uint64_t index, double objective) {
+    store_->append_evaluation(study_, evaluation(index, objective), objective,
+                              "{\"index\":" + std::to_string(index) + "}");
+  }
+  TempFolder folder_;
+  std::unique_ptr<Store> store_;
+  std::int64_t study_ = 0;
+};
+
+TEST_F(StoreStudies, AppendedEvaluationsReadBackInOrderWithCounterAndBest) {
+  const auto claimed = store_->claim_study("w");
+  ASSERT_TRUE(claimed);
+  EXPECT_EQ(claimed->id, study_);
+  EXPECT_EQ(claimed->maxeval, 20u);
+  EXPECT_EQ(claimed->state, State::Running);
+  EXPECT_FALSE(claimed->best_objective);
+  append(0, 3.0);
+  append(1, 2.0);
+  append(2, 1.0);
+  store_->append_evaluation(study_, evaluation(3, std::numeric_limits<double>::quiet_NaN()), 1.0,
+                            "{\"index\":2}");
+  const auto rows = store_->evaluations(study_);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[1].index, 1u);
+  EXPECT_EQ(rows[1].coefficients_json, "[1,2]");
+  EXPECT_DOUBLE_EQ(rows[1].objective, 2.0);
+  EXPECT_EQ(rows[2].phase, 1);
+  EXPECT_EQ(rows[2].components_json, "{\"training\":1}");
+  EXPECT_DOUBLE_EQ(rows[2].wall_time_s, 0.5);
+  EXPECT_TRUE(std::isnan(rows[3].objective));
+  EXPECT_TRUE(rows[3].failed);
+  EXPECT_EQ(rows[3].message, "diverged");
+  const auto study = store_->study(study_);
+  EXPECT_EQ(study->evaluations, 4u);
+  EXPECT_EQ(study->best_objective, 1.0);
+  EXPECT_EQ(study->best_json, "{\"index\":2}");
+}
+
+TEST_F(StoreStudies, ReappendingTheSameEvaluationIsANoOp) {
+  append(0, 3.0);
+  append(1, 2.0);
+  EXPECT_NO_THROW(append(1, 2.0));
+  EXPECT_NO_THROW(append(0, 3.0));
+  // NaN objectives are stored as NULL and still compare equal on a repeat.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  store_->append_evaluation(study_, evaluation(2, nan), 2.0, "{}");
+  EXPECT_NO_THROW(store_->append_evaluation(study_, evaluation(2, nan), 2.0, "{}"));
+  EXPECT_THROW(append(2, 1.0), std::logic_error) << "index 2 holds NaN, not 1";
+  EXPECT_EQ(store_->study(study_)->evaluations, 3u);
+  EXPECT_EQ(store_->evaluations(study_).size(), 3u);
+}
+
+TEST_F(StoreStudies, OutOfOrderOrConflictingAppendsAreRefused) {
+  EXPECT_THROW(append(1, 1.0), std::logic_error);
+  append(0, 3.0);
+  EXPECT_THROW(append(2, 1.0), std::logic_error);
+  EXPECT_THROW(append(0, 2.5), std::logic_error) << "different content under a stored index";
+  EXPECT_EQ(store_->study(study_)->evaluations, 1u);
+  EXPECT_THROW(store_->append_evaluation(study_ + 1, evaluation(0, 1.0), 1.0, "{}"),
+               std::logic_error);
+}
+
+TEST_F(StoreStudies, DiscardFromAnIndexFixesTheCounter) {
+  for (std::uint64_t i = 0; i < 5; ++i) append(i, 10.0 - static_cast<double>(i));
+  store_->discard_evaluations_from(study_, 3);
+  EXPECT_EQ(store_->study(study_)->evaluations, 3u);
+  EXPECT_EQ(store_->evaluations(study_).size(), 3u);
+  append(3, 1.0);  // the next index is 3 again
+  store_->discard_evaluations_from(study_, 10);
+  EXPECT_EQ(store_->study(study_)->evaluations, 4u);
+}
+
+TEST_F(StoreStudies, EvaluationsAfterPagesByIndex) {
+  for (std::uint64_t i = 0; i < 6; ++i) append(i, 1.0);
+  auto rows = store_->evaluations_after(study_, -1, 2);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].index, 0u);
+  rows = store_->evaluations_after(study_, 1, 100);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0].index, 2u);
+  EXPECT_EQ(rows[3].index, 5u);
+  EXPECT_TRUE(store_->evaluations_after(study_, 5, 100).empty());
+}
+
+TEST_F(StoreStudies, FinishIsIdempotentAndOnlyForTheWorker) {
+  ASSERT_TRUE(store_->claim_study("w1"));
+  StudyOutcome outcome;
+  outcome.result_json = "{\"fitted\":[1]}";
+  EXPECT_FALSE(store_->finish_study(study_, "w2", outcome));
+  ASSERT_TRUE(store_->finish_study(study_, "w1", outcome));
+  StudyOutcome late;
+  late.state = State::Failed;
+  late.error = "late";
+  EXPECT_FALSE(store_->finish_study(study_, "w1", late));
+  const auto study = store_->study(study_);
+  EXPECT_EQ(study->state, State::Succeeded);
+  EXPECT_EQ(study->result_json, "{\"fitted\":[1]}");
+  EXPECT_EQ(study->error, "");
+}
+
+TEST_F(StoreStudies, CancelInEachState) {
+  EXPECT_FALSE(store_->cancel_study(study_ + 5).found);
+  const auto second = store_->insert_study("{}", 5);
+  ASSERT_EQ(store_->claim_study("w")->id, study_);
+  auto result = store_->cancel_study(second);
+  EXPECT_EQ(result.state, State::Cancelled);
+  EXPECT_FALSE(result.conflict);
+  EXPECT_FALSE(store_->claim_study("w"));
+
+  EXPECT_FALSE(store_->study_cancel_requested(study_));
+  result = store_->cancel_study(study_);
+  EXPECT_EQ(result.state, State::Running);
+  EXPECT_TRUE(store_->study_cancel_requested(study_));
+  StudyOutcome stopped;
+  stopped.state = State::Cancelled;
+  ASSERT_TRUE(store_->finish_study(study_, "w", stopped));
+  result = store_->cancel_study(study_);
+  EXPECT_TRUE(result.conflict);
+  EXPECT_EQ(result.state, State::Cancelled);
+}
+
+TEST_F(StoreStudies, ReleaseGivesTheAttemptBack) {
+  ASSERT_TRUE(store_->claim_study("w"));
+  append(0, 1.0);
+  EXPECT_FALSE(store_->release_study(study_, "other"));
+  ASSERT_TRUE(store_->release_study(study_, "w"));
+  auto study = store_->study(study_);
+  EXPECT_EQ(study->state, State::Queued);
+  EXPECT_EQ(study->attempts, 0);
+  EXPECT_EQ(study->evaluations, 1u);
+  ASSERT_EQ(store_->claim_study("w2")->attempts, 1);
+}
+
+TEST_F(StoreStudies, ListsAreNewestFirst) {
+  const auto second = store_->insert_study("{}", 5);
+  auto page = store_->studies(std::nullopt, Page{1, 0});
+  EXPECT_EQ(page.total, 2u);
+  ASSERT_EQ(page.items.size(), 1u);
+  EXPECT_EQ(page.items[0].id, second);
+  ASSERT_TRUE(store_->claim_study("w"));
+  page = store_->studies(State::Running, Page{10, 0});
+  EXPECT_EQ(page.total, 1u);
+  EXPECT_EQ(page.items[0].id, study_);
+  EXPECT_EQ(store_->queued_units(), 1u);
+  EXPECT_EQ(store_->running_units(), 1u);
+}
+
+}  // namespace
+}  // namespace floatarm::server::store
