@@ -9,7 +9,12 @@ packages=(
   nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev
+  chromium
 )
+# The dashboard's build and browser tests need Node.js with npm; the machine
+# usually has them (its own build, npm included), so Debian's come only when
+# node is missing.
+command -v node > /dev/null || packages+=(nodejs npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 started=$(date +%s)
 
 bash scripts/install-deps.sh
+bash scripts/build-web.sh
 
 echo "== release build (-Werror)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFLOATARM_WERROR=ON > /dev/null
@@ -18,7 +19,7 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== sanitizer build (address,undefined)"
 cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOATARM_WERROR=ON \
-  -DFLOATARM_SANITIZE=address,undefined -DFLOATARM_BUILD_BENCH=OFF > /dev/null
+  -DFLOATARM_SANITIZE=address,undefined -DFLOATARM_BUILD_BENCH=OFF -DFLOATARM_BROWSER_TESTS=OFF > /dev/null
 cmake --build build-sanitize -j"$jobs"
 echo "== sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
