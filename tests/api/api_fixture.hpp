@@ -48,6 +48,14 @@ constexpr bool kSanitized =
     false;
 #endif
 
+// A scenario that runs for a while (about a second of CPU in a release build:
+// 6000 s of simulated movement without servos), so a test can see it queued
+// or running.
+constexpr const char* kSlowScenario = R"({"movement_time_s": 6000, "servoing": {"max_servos": 0}})";
+
+// A scenario of a millisecond or so.
+constexpr const char* kQuickScenario = R"({"movement_time_s": 5, "servoing": {"max_servos": 0}})";
+
 class ApiTest : public ::testing::Test {
  protected:
   void TearDown() override {

@@ -11,14 +11,6 @@
 namespace floatarm::apitest {
 namespace {
 
-// A scenario that runs for a while (about a second of CPU in a release
-// build): 600 s of simulated movement without servos, so a test can see it
-// queued or running.
-constexpr const char* kSlowScenario = R"({"movement_time_s": 600, "servoing": {"max_servos": 0}})";
-
-// A scenario of a few milliseconds.
-constexpr const char* kQuickScenario = R"({"movement_time_s": 5, "servoing": {"max_servos": 0}})";
-
 class Jobs : public ApiTest {};
 
 TEST_F(Jobs, PaperDefaultMatchesTheCli) {

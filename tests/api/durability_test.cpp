@@ -1,0 +1,190 @@
+// Durability: SIGKILL in the middle of a sweep, restart on the same database,
+// and every point ends exactly once with the results of a clean run; SIGTERM
+// exits 0 promptly and the work carries on at the next start.
+
+#include <map>
+#include <set>
+
+#include "api_fixture.hpp"
+
+namespace floatarm::apitest {
+namespace {
+
+// A sweep of a few hundred points that runs a few seconds on 2 workers
+// (fewer, shorter points under the sanitizers).
+Json durable_sweep() {
+  Json doc;
+  doc["base"]["movement_time_s"] = kSanitized ? 40 : 120;
+  doc["base"]["servoing"]["max_servos"] = 1;
+  doc["axes"]["mass_ratios"] = kSanitized ? Json({3, 25}) : Json({3, 10, 25});
+  doc["axes"]["targets"] = {{"x_m", {{"from", -2}, {"to", 2}, {"step", 0.5}}},
+                            {"y_m", {{"from", -2}, {"to", 2}, {"step", 0.5}}}};
+  return doc;  // 3 × 9 × 9 = 243 points (162 sanitized)
+}
+
+int count_of(Json& sweep, const char* state) { return sweep["counts"][state].get<int>(); }
+
+int done_of(Json& sweep) {
+  return count_of(sweep, "succeeded") + count_of(sweep, "failed") + count_of(sweep, "cancelled");
+}
+
+// Every result of a sweep, page by page (100 a page).
+std::vector<Json> all_results(Api& http, const std::string& url, int total) {
+  std::vector<Json> items;
+  for (int offset = 0; offset < total + 100; offset += 100) {
+    const Reply page = http.get(url + "/results?limit=100&offset=" + std::to_string(offset));
+    EXPECT_EQ(page.status, 200) << page.describe();
+    if (page.status != 200) break;
+    Json p = page.json();
+    EXPECT_EQ(p["total"], total);
+    for (Json& item : p["items"]) items.push_back(item);
+    if (p["items"].empty()) break;
+  }
+  return items;
+}
+
+class Durability : public ApiTest {
+ protected:
+  // The points of a finished sweep: each index 0..N-1 exactly once, all
+  // succeeded, each equal to the CLI's run of the same document. Returns the
+  // attempts per index.
+  std::vector<int> expect_complete_and_equal_to_cli(Api& http, const std::string& url,
+                                                    const Json& doc, int total) {
+    std::vector<Json> items = all_results(http, url, total);
+    EXPECT_EQ(items.size(), static_cast<std::size_t>(total));
+    std::vector<int> attempts(static_cast<std::size_t>(total), 0);
+    std::set<int> seen;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      Json& item = items[i];
+      const int index = item["index"].get<int>();
+      EXPECT_EQ(index, static_cast<int>(i)) << "results in index order";
+      EXPECT_TRUE(seen.insert(index).second) << "index " << index << " twice";
+      EXPECT_EQ(item["state"], "succeeded") << item.dump();
+      if (index >= 0 && index < total) attempts[static_cast<std::size_t>(index)] = item["attempts"].get<int>();
+    }
+    EXPECT_EQ(seen.size(), static_cast<std::size_t>(total));
+    if (!seen.empty()) {
+      EXPECT_EQ(*seen.begin(), 0);
+      EXPECT_EQ(*seen.rbegin(), total - 1);
+    }
+
+    const fs::path file = write("sweep.json", doc.dump());
+    const CliRun cli = run_cli({"sweep", "--threads", "2", "--output-json",
+                                (dir_ / "cli.json").string(), file.string()});
+    EXPECT_TRUE(cli.exit_code == 0 || cli.exit_code == 1) << cli.err;
+    Json expected = Json::parse(read_file(dir_ / "cli.json"));
+    EXPECT_EQ(expected["points"].size(), items.size());
+    const std::size_t n = std::min(items.size(), expected["points"].size());
+    int mismatches = 0;
+    for (std::size_t i = 0; i < n && mismatches < 5; ++i) {
+      Json& p = expected["points"][i];
+      Json& r = items[i]["result"];
+      const bool same = r["final_error_m"] == p["final_error_m"] && r["errors_cm"] == p["errors_cm"] &&
+                        r["termination"] == p["termination"] && r["energy_J"] == p["energy_J"] &&
+                        r["num_updates"] == p["num_updates"] && r["servos"] == p["servos"];
+      EXPECT_TRUE(same) << "point " << i << ": API " << r.dump() << " CLI " << p.dump();
+      if (!same) ++mismatches;
+    }
+    return attempts;
+  }
+};
+
+TEST_F(Durability, KillNineDuringASweepLosesAndDuplicatesNothing) {
+  start_server();
+  Api http = api();
+  const Json doc = durable_sweep();
+  Json accepted = submit(http, "/api/v1/sweeps", doc.dump());
+  ASSERT_TRUE(accepted.contains("id"));
+  const int total = accepted["total_points"].get<int>();
+  ASSERT_GE(total, 150);
+  const std::string url = url_of("sweeps", accepted["id"]);
+
+  // Some, not all, points done.
+  auto [before, some] = poll_until(
+      [&] { return http.get(url).json(); },
+      [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
+  ASSERT_TRUE(some) << before.dump();
+  Json running = http.get(url + "/results?state=running").json();
+  server().kill9();
+  ASSERT_LT(done_of(before), total) << "the sweep finished before the kill: make it larger";
+  std::set<int> running_at_kill;
+  for (Json& item : running["items"]) running_at_kill.insert(item["index"].get<int>());
+
+  // Restart on the same database: nothing is lost, and it carries on.
+  start_server();
+  Api again = api();
+  Json restarted = again.get(url).json();
+  ASSERT_TRUE(restarted.contains("counts")) << restarted.dump();
+  EXPECT_EQ(restarted["total_points"], total);
+  EXPECT_EQ(count_of(restarted, "queued") + count_of(restarted, "running") + done_of(restarted), total)
+      << restarted.dump();
+  EXPECT_GE(count_of(restarted, "succeeded"), count_of(before, "succeeded"))
+      << "a point that succeeded before the kill stays succeeded";
+
+  auto [sweep, final] = wait_for_state(again, url, 180s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), total) << sweep.dump();
+  EXPECT_EQ(done_of(sweep), total);
+
+  const std::vector<int> attempts = expect_complete_and_equal_to_cli(again, url, doc, total);
+  // A point running at the kill is claimed again with its attempt counted:
+  // at most one per worker, and (2 workers busy at the kill) at least one.
+  int retried = 0;
+  for (std::size_t i = 0; i < attempts.size(); ++i) {
+    EXPECT_TRUE(attempts[i] == 1 || attempts[i] == 2) << "point " << i << ": " << attempts[i];
+    if (attempts[i] == 2) {
+      ++retried;
+      EXPECT_FALSE(running_at_kill.empty());
+    }
+  }
+  EXPECT_GE(retried, 1) << "no point was running at the kill? running before it: "
+                        << running.dump();
+  EXPECT_LE(retried, 2) << "more points retried than there are workers";
+}
+
+TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
+  start_server();
+  Api http = api();
+  const Json doc = durable_sweep();
+  Json accepted = submit(http, "/api/v1/sweeps", doc.dump());
+  ASSERT_TRUE(accepted.contains("id"));
+  const int total = accepted["total_points"].get<int>();
+  const std::string url = url_of("sweeps", accepted["id"]);
+  auto [before, some] = poll_until(
+      [&] { return http.get(url).json(); },
+      [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
+  ASSERT_TRUE(some) << before.dump();
+  // Jobs queued behind the sweep must survive the restart too.
+  std::vector<Json> jobs;
+  for (int i = 0; i < 3; ++i) jobs.push_back(submit(http, "/api/v1/jobs", kQuickScenario));
+
+  const auto t0 = Clock::now();
+  server().send_signal(SIGTERM);
+  const int status = server().wait_exit(10000ms);
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_TRUE(ServerProcess::exited_with(status, 0))
+      << ServerProcess::describe_status(status) << "; stderr: " << server().stderr_text();
+  EXPECT_LT(seconds, 5.0) << "SIGTERM took " << seconds << " s";
+
+  start_server();
+  Api again = api();
+  auto [sweep, final] = wait_for_state(again, url, 180s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), total);
+  const std::vector<int> attempts = expect_complete_and_equal_to_cli(again, url, doc, total);
+  // SIGTERM lets running points finish: none is run twice.
+  for (std::size_t i = 0; i < attempts.size(); ++i) {
+    EXPECT_EQ(attempts[i], 1) << "point " << i;
+  }
+  for (Json& j : jobs) {
+    ASSERT_TRUE(j.contains("id"));
+    auto [job, done] = wait_for_state(again, url_of("jobs", j["id"]), 60s);
+    EXPECT_TRUE(done && job["state"] == "succeeded") << job.dump();
+    EXPECT_EQ(job["attempts"], 1) << job.dump();
+  }
+}
+
+}  // namespace
+}  // namespace floatarm::apitest
