@@ -1,0 +1,183 @@
+// HTTP job submissions (issue 5 §6): a real `floatarm serve` (the built
+// binary, started by the API tests' harness on an ephemeral port with a
+// temporary database, 2 workers), and 32 concurrent clients each POSTing
+// scenario jobs to /api/v1/jobs. Each POST is timed from the call to the 202
+// (the job is a row before the 202 goes out, so this includes the SQLite
+// commit). Counters: submissions per second over the batch's wall time, and
+// the latency median, p99 and max in ms. Target: p99 under 10 ms.
+//
+// Two client styles: a new connection per request (httplib's default) and
+// keep-alive connections. The submitted jobs run on the server's workers
+// meanwhile (a 5 s movement, about 1 ms each), as they would in use.
+//
+// Options after the benchmark's own: --api_bench_jobs_per_client=N (default 25).
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../tests/api/server_process.hpp"
+#include "support/summary_reporter.hpp"
+
+namespace floatarm::bench {
+namespace {
+
+using apitest::Api;
+using apitest::Clock;
+using apitest::Reply;
+using apitest::ServerOptions;
+using apitest::ServerProcess;
+using apitest::TempDir;
+
+constexpr int kClients = 32;
+constexpr double kTargetP99Ms = 10.0;
+int jobs_per_client = 25;
+
+constexpr const char* kJob = R"({"movement_time_s": 5, "servoing": {"max_servos": 0}})";
+
+struct Server {
+  TempDir dir{"floatarm_api_bench"};
+  ServerProcess process{FLOATARM_CLI_PATH, dir / "floatarm.db", ServerOptions{}};
+  Server() { process.start(); }
+  ~Server() { process.stop(); }
+};
+
+Server& server() {
+  static Server instance;
+  return instance;
+}
+
+double percentile(std::vector<double> v, double p) {  // numpy's default (linear)
+  if (v.empty()) return -1.0;
+  std::sort(v.begin(), v.end());
+  const double h = (static_cast<double>(v.size()) - 1.0) * p;
+  const auto lo = static_cast<std::size_t>(h);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+struct Totals {
+  std::vector<double> latencies_ms;
+  double wall_s = 0;
+  long long submitted = 0;
+  long long refused = 0;
+};
+std::map<std::string, Totals>& totals() {
+  static std::map<std::string, Totals> t;
+  return t;
+}
+
+void submit_jobs(benchmark::State& state, bool keep_alive) {
+  Server& s = server();
+  std::vector<double> all;
+  long long refused = 0;
+  double wall = 0;
+  for (auto _ : state) {
+    std::vector<std::vector<double>> latencies(kClients);
+    std::vector<long long> failures(kClients, 0);
+    std::vector<std::thread> clients;
+    std::atomic<int> ready{0};
+    std::atomic<bool> go{false};
+    for (int c = 0; c < kClients; ++c) {
+      clients.emplace_back([&, c] {
+        httplib::Client client(s.process.host(), s.process.port());
+        client.set_keep_alive(keep_alive);
+        client.set_connection_timeout(5, 0);
+        client.set_read_timeout(30, 0);
+        ready.fetch_add(1);
+        while (!go.load()) std::this_thread::yield();
+        for (int j = 0; j < jobs_per_client; ++j) {
+          const auto t0 = Clock::now();
+          const httplib::Result r = client.Post("/api/v1/jobs", kJob, "application/json");
+          const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+          if (r && r->status == 202) {
+            latencies[static_cast<std::size_t>(c)].push_back(ms);
+          } else {
+            ++failures[static_cast<std::size_t>(c)];
+          }
+        }
+      });
+    }
+    while (ready.load() < kClients) std::this_thread::yield();
+    const auto start = Clock::now();
+    go.store(true);
+    for (std::thread& t : clients) t.join();
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    state.SetIterationTime(seconds);
+    wall += seconds;
+    for (const auto& l : latencies) all.insert(all.end(), l.begin(), l.end());
+    for (long long f : failures) refused += f;
+  }
+  if (all.empty()) {
+    state.SkipWithError("no submission succeeded");
+    return;
+  }
+  const auto n = static_cast<double>(all.size());
+  state.counters["submissions_per_s"] = benchmark::Counter(n / wall);
+  state.counters["p50_ms"] = benchmark::Counter(percentile(all, 0.5));
+  state.counters["p99_ms"] = benchmark::Counter(percentile(all, 0.99));
+  state.counters["max_ms"] = benchmark::Counter(percentile(all, 1.0));
+  state.counters["refused"] = benchmark::Counter(static_cast<double>(refused));
+  Totals& t = totals()[keep_alive ? "keep-alive" : "connection per request"];
+  t.latencies_ms.insert(t.latencies_ms.end(), all.begin(), all.end());
+  t.wall_s += wall;
+  t.submitted += static_cast<long long>(all.size());
+  t.refused += refused;
+}
+
+void print_summary(std::FILE* out) {
+  std::fprintf(out, "\nSummary (%d clients, %d jobs each per iteration, 2 workers)\n", kClients,
+               jobs_per_client);
+  for (const auto& [name, t] : totals()) {
+    const double p99 = percentile(t.latencies_ms, 0.99);
+    std::fprintf(out,
+                 "  %-24s %7lld submitted %4lld refused  %8.0f /s  median %6.2f ms  p99 %6.2f ms"
+                 "  max %7.2f ms  target p99 < %.0f ms: %s\n",
+                 name.c_str(), t.submitted, t.refused, static_cast<double>(t.submitted) / t.wall_s,
+                 percentile(t.latencies_ms, 0.5), p99, percentile(t.latencies_ms, 1.0),
+                 kTargetP99Ms, p99 < kTargetP99Ms ? "met" : "MISSED");
+  }
+}
+
+}  // namespace
+}  // namespace floatarm::bench
+
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const std::string prefix = "--api_bench_jobs_per_client=";
+    if (arg.rfind(prefix, 0) == 0) {
+      floatarm::bench::jobs_per_client = std::max(1, std::atoi(arg.c_str() + prefix.size()));
+    } else {
+      args.push_back(argv[i]);
+    }
+  }
+  int count = static_cast<int>(args.size());
+  floatarm::bench::TimeRecorder times;  // unused: timed by wall clock
+  auto reporter = floatarm::bench::make_reporter(count, args.data(), times);
+  std::FILE* summary = floatarm::bench::summary_stream(count, args.data());
+  benchmark::Initialize(&count, args.data());
+  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
+  benchmark::RegisterBenchmark("BM_SubmitJobs32Clients_ConnectionPerRequest",
+                               floatarm::bench::submit_jobs, false)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(4);
+  benchmark::RegisterBenchmark("BM_SubmitJobs32Clients_KeepAlive", floatarm::bench::submit_jobs, true)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(4);
+  benchmark::RunSpecifiedBenchmarks(reporter.get());
+  floatarm::bench::print_summary(summary);
+  benchmark::Shutdown();
+  return 0;
+}
