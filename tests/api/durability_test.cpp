@@ -186,5 +186,57 @@ TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
   }
 }
 
+TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
+  start_server();
+  Api http = api();
+  Json doc = Json::parse(R"({
+    "training": {
+      "base": {"movement_time_s": 30, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[1, 1], [-1, 2], [0.5, 1.5], [-0.5, 1]]}
+    },
+    "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
+    "optimizer": {"algorithm": "BOBYQA", "maxeval": 16}
+  })");
+  Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id"));
+  const std::string url = url_of("studies", accepted["id"]);
+  auto [early, some] = poll_until(
+      [&] { return http.get(url + "/evaluations").json(); },
+      [](Json& p) { return p["items"].is_array() && p["items"].size() >= 3; }, 60s, 5ms);
+  ASSERT_TRUE(some) << early.dump();
+  server().kill9();
+  ASSERT_NE(http.get(url).status, 200) << "the server is gone";
+  ASSERT_LT(early["items"].size(), 16u) << "the study finished before the kill";
+
+  start_server();
+  Api again = api();
+  auto [study, final] = wait_for_state(again, url, 120s);
+  ASSERT_TRUE(final) << study.dump();
+  EXPECT_EQ(study["state"], "succeeded") << study.dump();
+  EXPECT_EQ(study["attempts"], 2) << study.dump();
+  Json all = again.get(url + "/evaluations").json();
+  Json& items = all["items"];
+  ASSERT_TRUE(items.is_array());
+  EXPECT_EQ(study["evaluations"], items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) EXPECT_EQ(items[i]["index"], i);
+  // The evaluations recorded before the kill are kept as they were (replayed
+  // from the store, not recomputed: even their wall times are the same).
+  ASSERT_GE(items.size(), early["items"].size());
+  for (std::size_t i = 0; i < early["items"].size(); ++i) {
+    EXPECT_EQ(items[i], early["items"][i]) << "evaluation " << i;
+  }
+  // And the whole sequence is the one an uninterrupted run asks for.
+  const fs::path file = write("study.json", doc.dump());
+  const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(),
+                              file.string()});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  Json expected = Json::parse(read_file(dir_ / "cli.json"));
+  ASSERT_EQ(expected["evaluation_records"].size(), items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"])
+        << "evaluation " << i;
+  }
+}
+
 }  // namespace
 }  // namespace floatarm::apitest
