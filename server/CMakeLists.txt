@@ -19,6 +19,7 @@ file(GLOB FLOATARM_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(floatarm_service STATIC ${FLOATARM_SERVICE_SOURCES})
 target_include_directories(floatarm_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/service/include)
 target_link_libraries(floatarm_service PUBLIC floatarm_store floatarm_codec floatarm_study)
+target_compile_definitions(floatarm_service PRIVATE FLOATARM_VERSION="${PROJECT_VERSION}")
 
 # floatarm_http: the REST API (cpp-httplib) over the services, and the static dashboard.
 find_package(PkgConfig REQUIRED)
@@ -35,12 +36,12 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/openapi_text.hpp
   CONTENT "#pragma once\n// Generated from server/http/openapi.json.\ninline constexpr const char* kOpenApiText = R\"floatarm_openapi(@FLOATARM_OPENAPI_TEXT@)floatarm_openapi\";\n"
   @ONLY)
 target_include_directories(floatarm_http PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(floatarm_http PRIVATE FLOATARM_VERSION="${PROJECT_VERSION}"
-  FLOATARM_DEFAULT_WEB_ROOT="${PROJECT_SOURCE_DIR}/web/dist")
+
 
 # floatarm: the command-line tool, one file per subcommand behind a dispatcher.
 file(GLOB FLOATARM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(floatarm ${FLOATARM_CLI_SOURCES})
 target_link_libraries(floatarm PRIVATE floatarm_http floatarm_codec floatarm_study)
-target_compile_definitions(floatarm PRIVATE FLOATARM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(floatarm PRIVATE FLOATARM_VERSION="${PROJECT_VERSION}"
+  FLOATARM_DEFAULT_WEB_ROOT="${PROJECT_SOURCE_DIR}/web/dist")
 set_target_properties(floatarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

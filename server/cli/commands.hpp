@@ -13,5 +13,6 @@ const Command& run_command();
 const Command& reproduce_command();
 const Command& sweep_command();
 const Command& study_command();
+const Command& serve_command();
 
 }  // namespace floatarm::server::cli

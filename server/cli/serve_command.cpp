@@ -1,0 +1,142 @@
+// `floatarm serve`: the HTTP API and the dashboard over a durable SQLite
+// job queue and a pool of workers (docs/api.md).
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "errors.hpp"
+#include "floatarm/server/http/api_server.hpp"
+#include "floatarm/server/service/service.hpp"
+#include "floatarm/server/store/store.hpp"
+
+namespace floatarm::server::cli {
+namespace {
+
+std::uint64_t parse_count(const ParsedArguments& args, std::string_view name, std::uint64_t fallback,
+                          std::uint64_t min, std::uint64_t max) {
+  const std::optional<std::string> text = args.value(name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const unsigned long long n = std::stoull(*text, &used);
+    if (used == text->size() && (*text)[0] != '-' && n >= min && n <= max) return n;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(std::string(name) + ": must be an integer in [" + std::to_string(min) + ", " +
+                   std::to_string(max) + "] (got \"" + *text + "\")");
+}
+
+std::string default_web_root() {
+  const std::filesystem::path root = FLOATARM_DEFAULT_WEB_ROOT;
+  return std::filesystem::is_directory(root) ? root.string() : std::string();
+}
+
+int run(const ParsedArguments& args) {
+  service::ServiceLimits limits;
+  limits.workers = static_cast<unsigned>(parse_count(args, "--workers", 0, 0, 256));
+  limits.queue_limit = parse_count(args, "--queue-limit", limits.queue_limit, 1, 100'000'000);
+  limits.max_sweep_points = parse_count(args, "--max-sweep-points", limits.max_sweep_points, 1, 10'000'000);
+  limits.max_attempts = static_cast<int>(parse_count(args, "--max-attempts", 3, 1, 100));
+  limits.study_threads = static_cast<unsigned>(parse_count(args, "--study-threads", 1, 1, 256));
+
+  http::HttpOptions options;
+  options.host = args.value("--host").value_or("127.0.0.1");
+  options.port = static_cast<int>(parse_count(args, "--port", 8080, 0, 65535));
+  options.max_body_bytes = parse_count(args, "--max-body-bytes", options.max_body_bytes, 1024, 1u << 30);
+  options.cors_origin = args.value("--cors-origin").value_or("");
+  if (const auto token = args.value("--token")) {
+    options.token = *token;
+  } else if (const char* env = std::getenv("FLOATARM_TOKEN")) {
+    options.token = env;
+  }
+  options.web_root = args.value("--web-root").value_or(default_web_root());
+  const std::string db = args.value("--db").value_or("data/floatarm.db");
+
+  // SIGINT and SIGTERM are taken by one thread (sigwait), never by a worker
+  // in the middle of a write: block them before any thread starts.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  store::Store store(db);
+  service::Service service(store, limits);
+  http::ApiServer api(service, options);
+  const int port = api.bind();
+  const store::RecoveryReport recovered = service.start();
+  if (recovered.jobs_requeued + recovered.points_requeued + recovered.studies_requeued +
+          recovered.jobs_abandoned + recovered.points_abandoned + recovered.studies_abandoned >
+      0) {
+    std::fprintf(stderr,
+                 "floatarm: recovered after an interrupted run: requeued %llu jobs, %llu points, %llu studies; "
+                 "abandoned %llu jobs, %llu points, %llu studies\n",
+                 static_cast<unsigned long long>(recovered.jobs_requeued),
+                 static_cast<unsigned long long>(recovered.points_requeued),
+                 static_cast<unsigned long long>(recovered.studies_requeued),
+                 static_cast<unsigned long long>(recovered.jobs_abandoned),
+                 static_cast<unsigned long long>(recovered.points_abandoned),
+                 static_cast<unsigned long long>(recovered.studies_abandoned));
+  }
+  std::fprintf(stderr, "floatarm: database %s, %u workers%s, dashboard %s\n", db.c_str(),
+               service.limits().workers, options.token.empty() ? "" : ", bearer token required for POST",
+               options.web_root.empty() ? "off (no web root)" : options.web_root.c_str());
+  std::cout << "floatarm: listening on http://" << options.host << ':' << port << std::endl;
+
+  std::thread signal_waiter([&] {
+    int received = 0;
+    sigwait(&signals, &received);
+    std::fprintf(stderr, "floatarm: %s: shutting down\n", received == SIGINT ? "SIGINT" : "SIGTERM");
+    api.stop();
+  });
+  api.serve();
+  pthread_kill(signal_waiter.native_handle(), SIGTERM);  // wakes the waiter if serve() ended on its own
+  signal_waiter.join();
+  service.stop();  // running points finish; a running study is left to resume
+  std::fprintf(stderr, "floatarm: stopped\n");
+  return kExitOk;
+}
+
+constexpr OptionSpec kOptions[] = {
+    {"--db", "FILE", "the SQLite database (default data/floatarm.db; created with its folder)"},
+    {"--host", "ADDRESS", "address to listen on (default 127.0.0.1)"},
+    {"--port", "N", "port (default 8080; 0 = any free port, printed on stdout)"},
+    {"--workers", "N", "worker threads (default 0 = one per core)"},
+    {"--token", "TOKEN", "require 'Authorization: Bearer TOKEN' on POST (or FLOATARM_TOKEN)"},
+    {"--web-root", "DIR", "serve the dashboard from DIR (default: the project's web/dist)"},
+    {"--cors-origin", "ORIGIN", "send CORS headers allowing ORIGIN (default: none)"},
+    {"--max-body-bytes", "N", "largest request body (default 8388608)"},
+    {"--queue-limit", "N", "queued units (jobs, points, studies) before 429 (default 200000)"},
+    {"--max-sweep-points", "N", "points in one sweep before 413 (default 100000)"},
+    {"--max-attempts", "N", "claims of one unit before a crash-interrupted unit is abandoned (default 3)"},
+    {"--study-threads", "N", "sweep threads inside one study evaluation (default 1)"},
+};
+
+}  // namespace
+
+const Command& serve_command() {
+  static const Command command{
+      "serve",
+      "serve the HTTP API and the dashboard over a durable SQLite job queue",
+      "serve [--db FILE] [--host ADDRESS] [--port N] [--workers N] [--token TOKEN] ...",
+      "Starts the REST API (docs/api.md) and the dashboard. Jobs, sweep points and studies\n"
+      "are rows of the SQLite file before they are acknowledged; workers claim them one at a\n"
+      "time, so after a crash the next start puts what was running back in the queue.\n"
+      "SIGINT or SIGTERM stops cleanly: no new requests or claims, running points finish,\n"
+      "a running study resumes from its recorded evaluations at the next start.\n"
+      "Prints 'floatarm: listening on http://HOST:PORT' on stdout once it accepts requests.",
+      kOptions,
+      0,
+      run};
+  return command;
+}
+
+}  // namespace floatarm::server::cli

@@ -1,0 +1,250 @@
+#include "floatarm/server/http/api_server.hpp"
+
+#include <httplib.h>
+
+#include <stdexcept>
+
+#include "floatarm/server/http/error_response.hpp"
+#include "floatarm/server/http/query.hpp"
+#include "openapi_text.hpp"
+
+namespace floatarm::server::http {
+namespace {
+
+using codec::Json;
+using service::ErrorKind;
+using service::ServiceError;
+
+constexpr const char* kJson = "application/json";
+
+void reply(httplib::Response& response, int status, const Json& body) {
+  response.status = status;
+  response.set_content(body.dump(), kJson);
+}
+
+void reply_csv(httplib::Response& response, const std::string& body, const std::string& filename) {
+  response.status = 200;
+  response.set_header("Content-Disposition", "attachment; filename=\"" + filename + "\"");
+  response.set_content(body, "text/csv");
+}
+
+// Every route runs inside this: a domain error becomes its status and the
+// JSON error body; anything else is a 500 that still names what happened.
+template <class Route>
+httplib::Server::Handler guarded(Route route) {
+  return [route](const httplib::Request& request, httplib::Response& response) {
+    try {
+      route(request, response);
+    } catch (const ServiceError& e) {
+      response.status = http_status(e.kind());
+      response.set_content(error_body(e.what(), e.field()), kJson);
+    } catch (const std::exception& e) {
+      response.status = 500;
+      response.set_content(error_body(std::string("internal error: ") + e.what(), ""), kJson);
+    }
+  };
+}
+
+// Constant-time comparison, so the token cannot be guessed byte by byte from timings.
+bool same_secret(const std::string& given, const std::string& expected) {
+  unsigned char difference = given.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    difference |= static_cast<unsigned char>(given[i] ^ expected[i % std::max<std::size_t>(1, expected.size())]);
+  }
+  return difference == 0;
+}
+
+std::string default_error_message(int status) {
+  switch (status) {
+    case 400: return "bad request";
+    case 404: return "no such resource";
+    case 405: return "method not allowed";
+    case 413: return "the request body is too large";
+    default: return "HTTP error " + std::to_string(status);
+  }
+}
+
+}  // namespace
+
+struct ApiServer::Impl {
+  service::Service& service;
+  HttpOptions options;
+  httplib::Server server;
+
+  Impl(service::Service& s, HttpOptions o) : service(s), options(std::move(o)) {}
+
+  void configure();
+  void add_job_routes();
+  void add_sweep_routes();
+  void add_study_routes();
+};
+
+void ApiServer::Impl::configure() {
+  const unsigned threads = options.http_threads;
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  server.set_payload_max_length(options.max_body_bytes);
+  server.set_keep_alive_max_count(1000);
+
+  server.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
+    // A configured token guards every mutation; reads, and the pure
+    // computation of /heuristics, stay open.
+    if (!options.token.empty() && request.method == "POST" && request.path != "/api/v1/heuristics") {
+      const std::string header = request.get_header_value("Authorization");
+      const std::string prefix = "Bearer ";
+      if (!header.starts_with(prefix) || !same_secret(header.substr(prefix.size()), options.token)) {
+        response.status = 401;
+        response.set_header("WWW-Authenticate", "Bearer");
+        response.set_content(error_body("a bearer token is required for this request (Authorization: Bearer <token>)",
+                                        "Authorization"),
+                             kJson);
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  if (!options.cors_origin.empty()) {
+    server.set_post_routing_handler([this](const httplib::Request&, httplib::Response& response) {
+      response.set_header("Access-Control-Allow-Origin", options.cors_origin);
+      response.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type");
+      response.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
+    });
+    server.Options(R"(/api/v1/.*)", [](const httplib::Request&, httplib::Response& response) {
+      response.status = 204;
+    });
+  }
+  server.set_error_handler([](const httplib::Request&, httplib::Response& response) {
+    if (response.body.empty()) response.set_content(error_body(default_error_message(response.status), ""), kJson);
+  });
+
+  server.Get("/api/v1/health", guarded([this](const httplib::Request&, httplib::Response& response) {
+               reply(response, 200, service.health());
+             }));
+  server.Get("/api/v1/openapi.json", [](const httplib::Request&, httplib::Response& response) {
+    response.set_content(kOpenApiText, kJson);
+  });
+  server.Post("/api/v1/heuristics", guarded([this](const httplib::Request& request, httplib::Response& response) {
+                reply(response, 200, service.heuristics(request.body));
+              }));
+  add_job_routes();
+  add_sweep_routes();
+  add_study_routes();
+
+  // The dashboard: files from the web root only (httplib refuses paths with
+  // "..", and "/" serves index.html).
+  if (!options.web_root.empty() && !server.set_mount_point("/", options.web_root)) {
+    throw std::runtime_error("--web-root " + options.web_root + ": not a folder");
+  }
+}
+
+template <class Submit>
+httplib::Server::Handler submission(Submit submit) {
+  return guarded([submit](const httplib::Request& request, httplib::Response& response) {
+    const service::Submitted submitted = submit(request.body);
+    response.set_header("Location", submitted.location);
+    reply(response, 202, submitted.body);
+  });
+}
+
+void ApiServer::Impl::add_job_routes() {
+  server.Post("/api/v1/jobs", submission([this](const std::string& body) { return service.submit_job(body); }));
+  server.Get("/api/v1/jobs", guarded([this](const httplib::Request& request, httplib::Response& response) {
+               reply(response, 200, service.jobs(query_state(request), query_page(request)));
+             }));
+  server.Get(R"(/api/v1/jobs/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+               reply(response, 200, service.job(path_id(request)));
+             }));
+  server.Get(R"(/api/v1/jobs/(\d+)/trajectory)",
+             guarded([this](const httplib::Request& request, httplib::Response& response) {
+               const std::int64_t id = path_id(request);
+               if (wants_csv(request)) {
+                 reply_csv(response, service.job_trajectory_csv(id), "job-" + std::to_string(id) + "-trajectory.csv");
+               } else {
+                 reply(response, 200, service.job_trajectory(id));
+               }
+             }));
+  server.Post(R"(/api/v1/jobs/(\d+)/cancel)",
+              guarded([this](const httplib::Request& request, httplib::Response& response) {
+                reply(response, 200, service.cancel_job(path_id(request)));
+              }));
+}
+
+void ApiServer::Impl::add_sweep_routes() {
+  server.Post("/api/v1/sweeps", submission([this](const std::string& body) { return service.submit_sweep(body); }));
+  server.Get("/api/v1/sweeps", guarded([this](const httplib::Request& request, httplib::Response& response) {
+               reply(response, 200, service.sweeps(query_state(request), query_page(request)));
+             }));
+  server.Get(R"(/api/v1/sweeps/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+               reply(response, 200, service.sweep(path_id(request)));
+             }));
+  server.Get(R"(/api/v1/sweeps/(\d+)/results)",
+             guarded([this](const httplib::Request& request, httplib::Response& response) {
+               const std::int64_t id = path_id(request);
+               store::PointFilter filter;
+               filter.state = query_state(request);
+               filter.mass_ratio = query_number(request, "mass_ratio");
+               filter.target_x_m = query_number(request, "target_x");
+               filter.target_y_m = query_number(request, "target_y");
+               if (const auto schedule = query_integer(request, "schedule")) {
+                 filter.schedule_index = static_cast<int>(*schedule);
+               }
+               if (wants_csv(request)) {
+                 // CSV is a download: every matching point unless a page is asked for.
+                 const std::uint64_t all = service.limits().max_sweep_points;
+                 store::Page page = query_page(request, all);
+                 if (!request.has_param("limit")) page.limit = all;
+                 reply_csv(response, service.sweep_results_csv(id, filter, page),
+                           "sweep-" + std::to_string(id) + "-results.csv");
+               } else {
+                 reply(response, 200, service.sweep_results(id, filter, query_page(request)));
+               }
+             }));
+  server.Post(R"(/api/v1/sweeps/(\d+)/cancel)",
+              guarded([this](const httplib::Request& request, httplib::Response& response) {
+                reply(response, 200, service.cancel_sweep(path_id(request)));
+              }));
+}
+
+void ApiServer::Impl::add_study_routes() {
+  server.Post("/api/v1/studies", submission([this](const std::string& body) { return service.submit_study(body); }));
+  server.Get("/api/v1/studies", guarded([this](const httplib::Request& request, httplib::Response& response) {
+               reply(response, 200, service.studies(query_state(request), query_page(request)));
+             }));
+  server.Get(R"(/api/v1/studies/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+               reply(response, 200, service.study(path_id(request)));
+             }));
+  server.Get(R"(/api/v1/studies/(\d+)/evaluations)",
+             guarded([this](const httplib::Request& request, httplib::Response& response) {
+               const std::int64_t after = query_integer(request, "after").value_or(-1);
+               const store::Page page = query_page(request, 10000);
+               const std::uint64_t limit = request.has_param("limit") ? page.limit : 1000;
+               reply(response, 200, service.study_evaluations(path_id(request), after, limit));
+             }));
+  server.Post(R"(/api/v1/studies/(\d+)/cancel)",
+              guarded([this](const httplib::Request& request, httplib::Response& response) {
+                reply(response, 200, service.cancel_study(path_id(request)));
+              }));
+}
+
+ApiServer::ApiServer(service::Service& service, HttpOptions options)
+    : impl_(std::make_unique<Impl>(service, std::move(options))) {
+  impl_->configure();
+}
+
+ApiServer::~ApiServer() = default;
+
+int ApiServer::bind() {
+  const HttpOptions& o = impl_->options;
+  const int port = o.port == 0 ? impl_->server.bind_to_any_port(o.host)
+                               : (impl_->server.bind_to_port(o.host, o.port) ? o.port : -1);
+  if (port <= 0) {
+    throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                             " (address in use or not available)");
+  }
+  return port;
+}
+
+void ApiServer::serve() { impl_->server.listen_after_bind(); }
+
+void ApiServer::stop() { impl_->server.stop(); }
+
+}  // namespace floatarm::server::http

@@ -1,0 +1,19 @@
+#pragma once
+// The limits and sizes `floatarm serve` runs with (docs/api.md lists the flags).
+
+#include <cstddef>
+#include <cstdint>
+
+namespace floatarm::server::service {
+
+struct ServiceLimits {
+  unsigned workers = 0;                      // worker threads; 0 = one per core
+  std::uint64_t queue_limit = 200000;        // queued units (jobs + points + studies) before 429
+  std::uint64_t max_sweep_points = 100000;   // points in one sweep before 413
+  int max_attempts = 3;                      // claims of one unit before it is abandoned
+  unsigned study_threads = 1;                // sweep workers inside one study evaluation
+  std::size_t max_trajectory_samples = 2000; // stored per job (decimated)
+  std::size_t max_heuristic_points = 10000;  // per /heuristics request
+};
+
+}  // namespace floatarm::server::service

@@ -1,0 +1,38 @@
+#pragma once
+// The study layer's EvaluationStore on the server's SQLite store: every
+// evaluation a study records is a row before the optimiser sees its value, so
+// a study interrupted by a crash or a shutdown replays its history from the
+// rows at the next start (study.hpp, "Resume") instead of recomputing it.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "floatarm/server/store/store.hpp"
+#include "floatarm/study/coefficients.hpp"
+#include "floatarm/study/evaluation_store.hpp"
+
+namespace floatarm::server::service {
+
+class StoredEvaluations final : public study::EvaluationStore {
+ public:
+  StoredEvaluations(store::Store& store, std::int64_t study_id, std::vector<study::Coefficient> names);
+
+  std::vector<study::EvaluationRecord> load() override;
+  void append(const study::EvaluationRecord& record) override;
+  void discard_from(std::uint64_t index) override;
+
+ private:
+  void consider_best(const study::EvaluationRecord& record);
+
+  store::Store& store_;
+  std::int64_t study_id_;
+  std::vector<study::Coefficient> names_;
+  std::optional<study::EvaluationRecord> best_;
+};
+
+// The best successful record of `records` (lowest objective), if any.
+std::optional<study::EvaluationRecord> best_of(const std::vector<study::EvaluationRecord>& records);
+
+}  // namespace floatarm::server::service

@@ -1,0 +1,25 @@
+#pragma once
+// One study on one worker: NLopt over the training grid with every evaluation
+// a row of the store (so it resumes after a restart), progress in the study's
+// row, and the paper-vs-fitted result at the end.
+
+#include <cstdint>
+#include <string>
+
+#include "floatarm/server/service/service_limits.hpp"
+#include "floatarm/server/store/store.hpp"
+#include "floatarm/study/cancellation.hpp"
+
+namespace floatarm::server::service {
+
+struct StudyRun {
+  bool interrupted = false;  // stopped by the shutdown, not by a cancel: to be resumed
+  store::StudyOutcome outcome;
+};
+
+// Never throws. `cancel` is flipped by a user's cancel or by the shutdown;
+// `cancel_requested` tells the two apart afterwards.
+StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const ServiceLimits& limits,
+                          const study::CancellationToken& cancel);
+
+}  // namespace floatarm::server::service

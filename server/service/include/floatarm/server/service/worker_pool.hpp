@@ -1,0 +1,75 @@
+#pragma once
+// The worker threads of `floatarm serve`. Each worker claims one unit at a
+// time from the store (a job, a sweep point or a whole study), runs it and
+// writes its outcome; nothing is handed out in memory, so what a crash
+// interrupts is still a `running` row that the next start puts back.
+//
+// Fairness: the queues are served in rotation, one unit each: the job queue
+// (FIFO), then each sweep with queued points (oldest first), then the study
+// queue, then around again. A 100 000-point sweep therefore delays a single
+// job by one point, not by the sweep. Studies are long (minutes), so at most
+// workers − 1 of them run at once when there are two workers or more: one
+// worker always stays for jobs and points.
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "floatarm/server/service/service_limits.hpp"
+#include "floatarm/server/service/sweep_grids.hpp"
+#include "floatarm/server/store/store.hpp"
+#include "floatarm/study/cancellation.hpp"
+
+namespace floatarm::server::service {
+
+class WorkerPool {
+ public:
+  WorkerPool(store::Store& store, const ServiceLimits& limits, SweepGrids& grids);
+  ~WorkerPool();  // stop()
+
+  void start(unsigned workers);
+  void notify();  // new work was queued
+  // Stops claiming; running jobs and points finish, running studies are
+  // interrupted at their next evaluation (resumed at the next start). Joins.
+  void stop();
+
+  // A user's cancel of a running study (its row already says so).
+  void cancel_study(std::int64_t study_id);
+  unsigned workers() const { return static_cast<unsigned>(threads_.size()); }
+
+ private:
+  // A queue in the rotation: (0, 0) jobs, (1, sweep id) a sweep, (2, 0) studies.
+  using QueueKey = std::tuple<int, std::int64_t>;
+
+  void worker_loop(unsigned number);
+  bool claim_and_run(const std::string& worker);  // false when nothing was claimed
+  std::vector<QueueKey> queues_in_rotation();
+  bool try_queue(const QueueKey& queue, const std::string& worker);
+  void run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker);
+  void run_study(const store::StudyRow& study, const std::string& worker);
+
+  store::Store& store_;
+  const ServiceLimits& limits_;
+  SweepGrids& grids_;
+  std::vector<std::thread> threads_;
+
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::uint64_t wake_generation_ = 0;
+
+  std::mutex rotation_mutex_;
+  QueueKey last_served_{-1, 0};
+
+  std::mutex studies_mutex_;
+  std::map<std::int64_t, std::shared_ptr<study::CancellationToken>> running_studies_;
+};
+
+}  // namespace floatarm::server::service

@@ -1,0 +1,95 @@
+#include "floatarm/server/service/job_trajectory.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "floatarm/core/kinematics.hpp"
+#include "floatarm/core/robot_model.hpp"
+#include "floatarm/server/codec/csv.hpp"
+#include "floatarm/server/codec/json_scenario.hpp"
+
+namespace floatarm::server::service {
+namespace {
+
+using codec::Json;
+
+Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+Json point_json(const core::Vec3& p) {
+  return Json::array({number_or_null(p.x()), number_or_null(p.y()), number_or_null(p.z())});
+}
+
+// The sample indices kept: every `stride`-th, and always the last one.
+std::vector<std::size_t> kept_samples(std::size_t count, std::size_t max_samples) {
+  std::vector<std::size_t> kept;
+  if (count == 0) return kept;
+  const std::size_t cap = std::max<std::size_t>(2, max_samples);
+  const std::size_t stride = count <= cap ? 1 : (count - 1 + cap - 2) / (cap - 1);
+  for (std::size_t i = 0; i < count; i += stride) kept.push_back(i);
+  if (kept.back() != count - 1) kept.push_back(count - 1);
+  return kept;
+}
+
+// Base origin, each joint axis in chain order, then the end-effector.
+Json arm_polyline(const core::RobotModel& model, const core::VecX& q) {
+  Json chain = Json::array();
+  chain.push_back(point_json(core::base_pose(model, q).position));
+  for (const core::Pose& link : core::link_world_poses(model, q)) chain.push_back(point_json(link.position));
+  chain.push_back(point_json(core::end_effector_position(model, q)));
+  return chain;
+}
+
+}  // namespace
+
+Json trajectory_document(const core::ScenarioSpec& spec, const core::ScenarioResult& result,
+                         std::size_t max_samples) {
+  const core::RobotModel model(spec.model);
+  Json document = Json::object();
+  const std::vector<std::string> columns = codec::scenario_trajectory_columns(model);
+  document["columns"] = columns;
+  Json rows = Json::array();
+  Json chains = Json::array();
+  const std::vector<std::size_t> kept = kept_samples(result.trajectory.size(), max_samples);
+  for (const std::size_t k : kept) {
+    const core::ScenarioSample& sample = result.trajectory[k];
+    Json row = Json::array();
+    for (const double value : codec::scenario_trajectory_row(model, sample)) row.push_back(number_or_null(value));
+    rows.push_back(std::move(row));
+    const bool finite = sample.q.allFinite();
+    chains.push_back(finite ? arm_polyline(model, sample.q) : Json::array());
+  }
+  document["rows"] = std::move(rows);
+  document["chain_m"] = std::move(chains);
+  document["target_m"] = point_json(spec.target_m);
+  Json movements = Json::array();
+  for (const core::MovementResult& m : result.movements) {
+    movements.push_back({{"index", m.index},
+                         {"start_time_s", m.start_time_s},
+                         {"duration_s", m.duration_s},
+                         {"error_m", number_or_null(m.error_m)},
+                         {"completed", m.completed},
+                         {"update_times_s", m.update_times_s}});
+  }
+  document["movements"] = std::move(movements);
+  document["stored_samples"] = kept.size();
+  document["recorded_samples"] = result.trajectory.size();
+  return document;
+}
+
+std::string trajectory_csv(const Json& document) {
+  std::ostringstream out;
+  const Json& columns = document.at("columns");
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c].get<std::string>();
+  out << '\n';
+  for (const Json& row : document.at("rows")) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) out << ',';
+      if (!row[c].is_null()) out << codec::format_number(row[c].get<double>());
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace floatarm::server::service

@@ -1,0 +1,54 @@
+#include "floatarm/server/service/study_runner.hpp"
+
+#include <exception>
+
+#include "floatarm/core/spec_error.hpp"
+#include "floatarm/server/codec/json_study.hpp"
+#include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/server/service/stored_evaluations.hpp"
+#include "floatarm/study/study.hpp"
+
+namespace floatarm::server::service {
+namespace {
+
+std::vector<study::Coefficient> coefficient_names(const study::StudySpec& spec) {
+  std::vector<const study::SweepSpec*> sweeps = {&spec.training};
+  if (spec.validation) sweeps.push_back(&*spec.validation);
+  std::vector<study::Coefficient> names;
+  for (const study::CoefficientSpec& c : study::resolve_coefficients(spec.coefficients, sweeps)) {
+    names.push_back(c.name);
+  }
+  return names;
+}
+
+}  // namespace
+
+StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const ServiceLimits& limits,
+                          const study::CancellationToken& cancel) {
+  StudyRun run;
+  try {
+    const study::StudySpec spec = codec::study_from_json(codec::parse_json(row.spec_json));
+    StoredEvaluations evaluations(store, row.id, coefficient_names(spec));
+    study::StudyOptions options;
+    options.threads = limits.study_threads;
+    options.store = &evaluations;
+    options.cancel = &cancel;
+    const study::StudyResult result = study::run_study(spec, options);
+    if (result.cancelled && !store.study_cancel_requested(row.id)) {
+      run.interrupted = true;  // the shutdown: the rows stay, the next start resumes
+      return run;
+    }
+    run.outcome.state = result.cancelled ? store::State::Cancelled : store::State::Succeeded;
+    run.outcome.result_json = codec::study_result_to_json(result).dump();
+  } catch (const core::SpecError& e) {
+    run.outcome.state = store::State::Failed;
+    run.outcome.error = e.what();
+    run.outcome.error_field = e.field();
+  } catch (const std::exception& e) {
+    run.outcome.state = store::State::Failed;
+    run.outcome.error = e.what();
+  }
+  return run;
+}
+
+}  // namespace floatarm::server::service

@@ -1,0 +1,178 @@
+#include "floatarm/server/service/worker_pool.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <exception>
+
+#include "floatarm/server/service/job_runner.hpp"
+#include "floatarm/server/service/point_summary.hpp"
+#include "floatarm/server/service/study_runner.hpp"
+#include "floatarm/study/sweep_runner.hpp"
+
+namespace floatarm::server::service {
+namespace {
+
+// Idle workers look at the store again this often even without a notify
+// (another process may share the file; a cancel may have freed a slot).
+constexpr auto kIdlePoll = std::chrono::milliseconds(200);
+
+unsigned max_running_studies(unsigned workers) { return workers >= 2 ? workers - 1 : 1; }
+
+}  // namespace
+
+WorkerPool::WorkerPool(store::Store& store, const ServiceLimits& limits, SweepGrids& grids)
+    : store_(store), limits_(limits), grids_(grids) {}
+
+WorkerPool::~WorkerPool() { stop(); }
+
+void WorkerPool::start(unsigned workers) {
+  for (unsigned k = 0; k < workers; ++k) threads_.emplace_back([this, k] { worker_loop(k + 1); });
+}
+
+void WorkerPool::notify() {
+  {
+    std::lock_guard lock(wake_mutex_);
+    ++wake_generation_;
+  }
+  wake_.notify_all();
+}
+
+void WorkerPool::stop() {
+  {
+    std::lock_guard lock(wake_mutex_);
+    if (stopping_ && threads_.empty()) return;
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  {
+    std::lock_guard lock(studies_mutex_);
+    for (auto& [id, token] : running_studies_) token->cancel();
+  }
+  for (std::thread& t : threads_) t.join();
+  threads_.clear();
+}
+
+void WorkerPool::cancel_study(std::int64_t study_id) {
+  std::lock_guard lock(studies_mutex_);
+  if (const auto it = running_studies_.find(study_id); it != running_studies_.end()) it->second->cancel();
+}
+
+void WorkerPool::worker_loop(unsigned number) {
+  const std::string worker = "pid " + std::to_string(::getpid()) + " worker " + std::to_string(number);
+  for (;;) {
+    std::uint64_t generation = 0;
+    {
+      std::lock_guard lock(wake_mutex_);
+      if (stopping_) return;
+      generation = wake_generation_;
+    }
+    bool worked = false;
+    try {
+      worked = claim_and_run(worker);
+    } catch (const std::exception&) {
+      // A store error (disk full, I/O): the row stays as it was; try again later.
+      worked = false;
+    }
+    if (worked) continue;
+    std::unique_lock lock(wake_mutex_);
+    wake_.wait_for(lock, kIdlePoll, [&] { return stopping_ || wake_generation_ != generation; });
+  }
+}
+
+std::vector<WorkerPool::QueueKey> WorkerPool::queues_in_rotation() {
+  std::vector<QueueKey> queues = {{0, 0}};
+  for (const std::int64_t id : store_.sweeps_with_queued_points()) queues.emplace_back(1, id);
+  {
+    std::lock_guard lock(studies_mutex_);
+    if (running_studies_.size() < max_running_studies(workers())) queues.emplace_back(2, 0);
+  }
+  // Start after the queue served last, wrapping around.
+  std::lock_guard lock(rotation_mutex_);
+  std::vector<QueueKey> rotation;
+  for (const QueueKey& q : queues) {
+    if (q > last_served_) rotation.push_back(q);
+  }
+  for (const QueueKey& q : queues) {
+    if (!(q > last_served_)) rotation.push_back(q);
+  }
+  return rotation;
+}
+
+bool WorkerPool::claim_and_run(const std::string& worker) {
+  for (const QueueKey& queue : queues_in_rotation()) {
+    {
+      std::lock_guard lock(wake_mutex_);
+      if (stopping_) return false;
+    }
+    if (try_queue(queue, worker)) return true;
+  }
+  return false;
+}
+
+bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
+  const auto [kind, id] = queue;
+  auto served = [&] {
+    std::lock_guard lock(rotation_mutex_);
+    last_served_ = queue;
+  };
+  if (kind == 0) {
+    const std::optional<store::JobRow> job = store_.claim_job(worker);
+    if (!job) return false;
+    served();
+    store_.finish_job(job->id, worker, run_job(job->spec_json, limits_));
+    return true;
+  }
+  if (kind == 1) {
+    const std::optional<store::PointRow> point = store_.claim_point(id, worker);
+    if (!point) return false;
+    served();
+    run_point(id, *point, worker);
+    return true;
+  }
+  const std::optional<store::StudyRow> study = store_.claim_study(worker);
+  if (!study) return false;
+  served();
+  run_study(*study, worker);
+  return true;
+}
+
+void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker) {
+  store::PointOutcome outcome;
+  try {
+    const std::optional<store::SweepRow> sweep = store_.sweep(sweep_id);
+    if (!sweep) return;
+    const auto grid = grids_.get(sweep_id, sweep->spec_json);
+    outcome = point_outcome(study::evaluate_point(*grid, point.index));
+  } catch (const std::exception& e) {
+    outcome.index = point.index;
+    outcome.state = store::State::Failed;
+    outcome.error = e.what();
+  }
+  store_.finish_points(sweep_id, worker, {outcome});
+}
+
+void WorkerPool::run_study(const store::StudyRow& study, const std::string& worker) {
+  auto token = std::make_shared<study::CancellationToken>();
+  {
+    std::lock_guard lock(studies_mutex_);
+    running_studies_[study.id] = token;
+  }
+  {
+    std::lock_guard lock(wake_mutex_);
+    if (stopping_) token->cancel();
+  }
+  if (store_.study_cancel_requested(study.id)) token->cancel();
+  const StudyRun run = run_stored_study(store_, study, limits_, *token);
+  {
+    std::lock_guard lock(studies_mutex_);
+    running_studies_.erase(study.id);
+  }
+  if (run.interrupted) {
+    store_.release_study(study.id, worker);
+    return;
+  }
+  store_.finish_study(study.id, worker, run.outcome);
+}
+
+}  // namespace floatarm::server::service
