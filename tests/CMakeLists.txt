@@ -32,6 +32,13 @@ if(FLOATARM_STORE_TESTS)
   gtest_discover_tests(floatarm_store_tests DISCOVERY_TIMEOUT 60)
 endif()
 
+# The services (worker pool, submissions, stored results) on temporary SQLite files.
+file(GLOB FLOATARM_SERVICE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*_test.cpp)
+add_executable(floatarm_service_tests ${FLOATARM_SERVICE_TESTS})
+target_link_libraries(floatarm_service_tests PRIVATE floatarm_service GTest::gtest_main)
+target_include_directories(floatarm_service_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+gtest_discover_tests(floatarm_service_tests DISCOVERY_TIMEOUT 60)
+
 # The HTTP API against a real `floatarm serve` process on an ephemeral port.
 file(GLOB FLOATARM_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.cpp)
 if(FLOATARM_API_TESTS)
@@ -55,4 +62,17 @@ if(FLOATARM_WITH_MUJOCO)
     target_include_directories(floatarm_mujoco_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
     gtest_discover_tests(floatarm_mujoco_tests DISCOVERY_TIMEOUT 60)
   endif()
+endif()
+
+# The dashboard in headless Chromium (playwright-core from web/node_modules)
+# against a real `floatarm serve`; scripts/build-web.sh builds web/dist first.
+# Screenshots are kept in web-test-artifacts/ of the build folder.
+if(FLOATARM_BROWSER_TESTS)
+  find_program(FLOATARM_NODE node REQUIRED)
+  add_test(NAME web_dashboard
+    COMMAND ${FLOATARM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard_test.mjs
+      --floatarm $<TARGET_FILE:floatarm>
+      --web-root ${PROJECT_SOURCE_DIR}/web/dist
+      --artifacts ${CMAKE_BINARY_DIR}/web-test-artifacts)
+  set_tests_properties(web_dashboard PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
 endif()

@@ -33,9 +33,9 @@ std::vector<std::size_t> kept_samples(std::size_t count, std::size_t max_samples
 
 // Base origin, each joint axis in chain order, then the end-effector.
 Json arm_polyline(const core::RobotModel& model, const core::VecX& q) {
+  // link_world_poses: [0] the base, [i + 1] link i at its joint axis.
   Json chain = Json::array();
-  chain.push_back(point_json(core::base_pose(model, q).position));
-  for (const core::Pose& link : core::link_world_poses(model, q)) chain.push_back(point_json(link.position));
+  for (const core::Pose& body : core::link_world_poses(model, q)) chain.push_back(point_json(body.position));
   chain.push_back(point_json(core::end_effector_position(model, q)));
   return chain;
 }
