@@ -36,7 +36,9 @@ export class Replay {
     this.times = traj.rows.map((r) => r[it]);
     this.movementOf = traj.rows.map((r) => r[col('movement')]);
     this.phiCol = col('base_phi_rad');
-    this.chain = traj.chain_m;
+    // chain_m[k]: base origin, each joint axis, end-effector. A joint that sits
+    // at the base origin (or on the previous point) adds nothing to draw.
+    this.chain = traj.chain_m.map((c) => c.filter((p, i) => i === 0 || Math.hypot(p[0] - c[i - 1][0], p[1] - c[i - 1][1], (p[2] || 0) - (c[i - 1][2] || 0)) > 1e-9));
     this.n = this.times.length;
     this.index = 0;
     this.playing = false;
@@ -84,11 +86,17 @@ export class Replay {
     return { x0, y0, x1, y1 };
   }
 
+  // The base as a square whose edge holds the arm's mount (the paper's base:
+  // 2 m × 2 m with the shoulder 1 m from its centre); half-size 0.5 m when the
+  // first joint is at the base origin.
   baseHalfSize(k) {
     const c = this.chain[k];
-    if (!c || c.length < 2) return 0.5;
-    const d = Math.hypot(c[1][0] - c[0][0], c[1][1] - c[0][1]);
-    return d > 1e-6 ? d : 0.5;
+    if (!c) return 0.5;
+    for (let i = 1; i < c.length - 1; i++) {
+      const d = Math.hypot(c[i][0] - c[0][0], c[i][1] - c[0][1]);
+      if (d > 1e-6) return d;
+    }
+    return 0.5;
   }
 
   build(container) {
@@ -155,10 +163,11 @@ export class Replay {
 
     this.base = s('polygon', { class: 'base' });
     this.baseCentre = s('circle', { r: 0.05, class: 'base-centre' });
+    this.mount = s('line', { class: 'mount' });
     this.arm = s('polyline', { class: 'arm' });
     this.joints = s('g', { class: 'joints' });
     this.ee = s('circle', { r: 0.07, class: 'ee' });
-    svg.append(this.base, this.baseCentre, this.arm, this.joints, this.ee);
+    svg.append(this.base, this.mount, this.baseCentre, this.arm, this.joints, this.ee);
 
     this.play = h('button', { type: 'button', class: 'play', onclick: () => this.toggle() }, '▶ play');
     this.scrub = h('input', {
@@ -223,6 +232,12 @@ export class Replay {
     this.baseCentre.setAttribute('cx', b0[0]);
     this.baseCentre.setAttribute('cy', -b0[1]);
     const arm = c.slice(1);
+    if (arm.length) {
+      this.mount.setAttribute('x1', b0[0]);
+      this.mount.setAttribute('y1', -b0[1]);
+      this.mount.setAttribute('x2', arm[0][0]);
+      this.mount.setAttribute('y2', -arm[0][1]);
+    }
     this.arm.setAttribute('points', arm.map((p) => `${p[0]},${-p[1]}`).join(' '));
     put(this.joints, ...arm.slice(0, -1).map((p) => s('circle', { cx: p[0], cy: -p[1], r: 0.06 })));
     const e = c[c.length - 1];

@@ -95,7 +95,13 @@ function buildForm(onSubmit) {
   // Fill from a stored job's scenario (the spec with every default written out).
   function set(sc) {
     if (!sc) return;
-    const mr = sc.model && sc.model.paper && sc.model.paper.mass_ratio;
+    let mr = sc.model && sc.model.paper && sc.model.paper.mass_ratio;
+    if (mr === undefined && sc.model && sc.model.base && Array.isArray(sc.model.links)) {
+      // the model written out: R_M = M_B / Σ m_link
+      const arm = sc.model.links.reduce((a, l) => a + ((l.body && l.body.mass_kg) || 0), 0);
+      const base = sc.model.base.body && sc.model.base.body.mass_kg;
+      if (arm > 0 && base) mr = +(base / arm).toPrecision(12);
+    }
     if (mr !== undefined) i.massRatio.value = mr;
     if (Array.isArray(sc.target_m)) {
       i.targetX.value = +(sc.target_m[0] * 100).toPrecision(12);

@@ -1,0 +1,281 @@
+// Browser tests of the dashboard: Debian's Chromium, headless, driven by
+// playwright-core (from web/node_modules), against a real `floatarm serve` on
+// an ephemeral port with a temporary database. A console error or an uncaught
+// page error fails the test. Screenshots go to --artifacts.
+//
+//   node tests/web/dashboard_test.mjs --floatarm build/bin/floatarm \
+//     --web-root web/dist --artifacts build/web-test-artifacts
+//
+// --base-url URL uses a server that is already running instead.
+import { spawn } from 'node:child_process';
+import { mkdirSync, mkdtempSync, rmSync, existsSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const repo = resolve(here, '..', '..');
+
+function args() {
+  const out = {};
+  const a = process.argv.slice(2);
+  for (let k = 0; k < a.length; k += 2) {
+    if (!a[k].startsWith('--')) throw new Error(`unexpected argument ${a[k]}`);
+    out[a[k].slice(2)] = a[k + 1];
+  }
+  return out;
+}
+const opt = args();
+const artifacts = resolve(opt.artifacts || join(tmpdir(), 'floatarm-web-artifacts'));
+const webRoot = resolve(opt['web-root'] || join(repo, 'web', 'dist'));
+const chromiumPath = opt.chromium || process.env.FLOATARM_CHROMIUM || '/usr/bin/chromium';
+
+const require = createRequire(join(repo, 'web', 'package.json'));
+const { chromium } = require('playwright-core');
+
+const CHROMIUM_FLAGS = [
+  '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+];
+
+let server = null;
+let baseUrl = opt['base-url'] || null;
+let context = null;
+let tmp = null;
+
+function startServer() {
+  return new Promise((resolvePromise, reject) => {
+    const db = join(tmp, 'floatarm.db');
+    const proc = spawn(opt.floatarm, ['serve', '--db', db, '--port', '0', '--web-root', webRoot], {
+      stdio: ['ignore', 'pipe', 'pipe'],
+    });
+    let out = '';
+    let err = '';
+    const timer = setTimeout(() => reject(new Error(`floatarm serve did not report its port in 30 s\n${out}\n${err}`)), 30000);
+    proc.stdout.on('data', (d) => {
+      out += d;
+      const m = /floatarm: listening on (http:\/\/[^\s]+)/.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolvePromise({ proc, url: m[1].replace(/\/$/, '') });
+      }
+    });
+    proc.stderr.on('data', (d) => { err += d; if (err.length > 20000) err = err.slice(-20000); });
+    proc.on('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Error(`floatarm serve exited (${code}) before listening\n${out}\n${err}`));
+    });
+    proc.on('error', reject);
+  });
+}
+
+before(async () => {
+  mkdirSync(artifacts, { recursive: true });
+  tmp = mkdtempSync(join(tmpdir(), 'floatarm-web-'));
+  if (!baseUrl) {
+    assert.ok(opt.floatarm, '--floatarm PATH is required (or --base-url)');
+    assert.ok(existsSync(join(webRoot, 'index.html')), `${webRoot}/index.html is missing: run scripts/build-web.sh`);
+    const s = await startServer();
+    server = s.proc;
+    baseUrl = s.url;
+  }
+  context = await chromium.launchPersistentContext(join(tmp, 'chromium-profile'), {
+    executablePath: chromiumPath,
+    headless: true,
+    args: CHROMIUM_FLAGS,
+    viewport: { width: 1366, height: 800 },
+  });
+});
+
+after(async () => {
+  if (context) await context.close();
+  if (server) {
+    const exited = new Promise((r) => server.once('exit', r));
+    server.kill('SIGTERM');
+    await Promise.race([exited, new Promise((r) => setTimeout(r, 10000))]);
+    if (server.exitCode === null) server.kill('SIGKILL');
+  }
+  if (tmp) rmSync(tmp, { recursive: true, force: true });
+});
+
+// Runs fn(page) on a fresh page, then keeps a screenshot (also when fn
+// failed) and fails on any console error or page error. `allowed` are
+// patterns of console errors a test expects (the browser logs a failed
+// request, e.g. the 422 of a bad value, as a console error).
+async function withPage(name, hash, allowed, fn) {
+  const page = await context.newPage();
+  const problems = [];
+  page.on('console', (msg) => {
+    if (msg.type() !== 'error') return;
+    const text = msg.text();
+    if (allowed.some((re) => re.test(text))) return;
+    problems.push(`console error: ${text}`);
+  });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  try {
+    await page.goto(`${baseUrl}/${hash}`);
+    await fn(page);
+  } finally {
+    await page.screenshot({ path: join(artifacts, `${name}.png`), fullPage: true }).catch(() => {});
+    await page.close();
+  }
+  assert.deepEqual(problems, [], `errors in the browser console:\n${problems.join('\n')}`);
+}
+
+async function api(method, path, body) {
+  const res = await fetch(`${baseUrl}/api/v1${path}`, {
+    method,
+    headers: body === undefined ? {} : { 'Content-Type': 'application/json' },
+    body: body === undefined ? undefined : JSON.stringify(body),
+  });
+  const text = await res.text();
+  return { status: res.status, body: text ? JSON.parse(text) : null };
+}
+
+describe('dashboard', () => {
+  test('run a scenario: the replay and the plots are drawn', async () => {
+    await withPage('run', '#/run', [], async (page) => {
+      // the paper's defaults
+      assert.equal(await page.inputValue('input[name=mass_ratio]'), '3');
+      assert.equal(await page.inputValue('input[name=target_x_cm]'), '0');
+      assert.equal(await page.inputValue('input[name=target_y_cm]'), '100');
+      assert.equal(await page.inputValue('select[name="schedule.type"]'), 'heuristic');
+      assert.equal(await page.inputValue('select[name="eoc.mode"]'), 'paper_rule');
+      assert.ok(await page.isChecked('input[name="servoing.on"]'));
+      await page.click('form.scenario-form button[type=submit]');
+      await page.waitForSelector('.run-result[data-rendered]', { timeout: 60000 });
+      await page.waitForSelector('#run-status .state-succeeded');
+      // replay: the arm, the base, the target, the path and the update instants
+      const armPoints = await page.getAttribute('.replay-svg polyline.arm', 'points');
+      assert.ok(armPoints && armPoints.split(' ').length >= 3, `arm polyline: ${armPoints}`);
+      assert.ok(await page.getAttribute('.replay-svg polygon.base', 'points'));
+      assert.equal(await page.locator('.replay-svg .target').count(), 1);
+      assert.ok((await page.locator('.scrub-ticks .tick-update').count()) > 0, 'update instants on the scrubber');
+      assert.ok((await page.locator('.replay-svg .ghost-arm').count()) > 0, 'arm at the update instants');
+      // scrubbing moves the arm and the clock
+      const before = await page.textContent('.replay-time');
+      const max = Number(await page.getAttribute('.scrubber', 'max'));
+      await page.locator('.scrubber').fill(String(Math.round(max / 2)));
+      const mid = await page.textContent('.replay-time');
+      assert.notEqual(mid, before);
+      assert.notEqual(await page.getAttribute('.replay-svg polyline.arm', 'points'), armPoints);
+      await page.click('.replay .play');
+      await page.waitForTimeout(400);
+      await page.click('.replay .play');
+      // the time plots, each drawn on a canvas
+      for (const name of ['Joint angles', 'Joint velocities', 'Joint torques']) {
+        const plot = page.locator(`.plot[data-plot="${name}"] .uplot canvas`);
+        assert.equal(await plot.count(), 1, `${name} plot`);
+        const box = await plot.boundingBox();
+        assert.ok(box.width > 200 && box.height > 100, `${name} size ${JSON.stringify(box)}`);
+      }
+      assert.equal(await page.locator('.plot[data-plot="errors"] .uplot').count(), 1);
+      assert.match(await page.textContent('[data-metric=errors_cm]'), /^\d+(\.\d+)?(:\d+(\.\d+)?)* cm$/);
+      await page.locator('.replay-card').screenshot({ path: join(artifacts, 'run-replay.png') });
+    });
+  });
+
+  test('a bad value shows the server\'s message next to its field', async () => {
+    const expected = await api('POST', '/jobs', { model: { paper: { mass_ratio: -1 } } });
+    assert.equal(expected.status, 422);
+    await withPage('bad-value', '#/run', [/status of 422/], async (page) => {
+      await page.fill('input[name=mass_ratio]', '-1');
+      await page.click('form.scenario-form button[type=submit]');
+      const msg = page.locator('label.field:has(input[name=mass_ratio]) .field-error');
+      await msg.waitFor({ timeout: 10000 });
+      assert.equal((await msg.textContent()).trim(), expected.body.error);
+      assert.equal(await page.getAttribute('input[name=mass_ratio]', 'aria-invalid'), 'true');
+      // a second bad value in another field moves the message there
+      await page.fill('input[name=mass_ratio]', '3');
+      await page.fill('input[name="servoing.max_servos"]', '-1');
+      await page.click('form.scenario-form button[type=submit]');
+      const msg2 = page.locator('label.field:has(input[name="servoing.max_servos"]) .field-error');
+      await msg2.waitFor({ timeout: 10000 });
+      assert.equal(await page.locator('label.field:has(input[name=mass_ratio]) .field-error').count(), 0);
+    });
+  });
+
+  test('a tiny sweep is drawn as a heatmap per mass ratio', async () => {
+    await withPage('sweep', '#/sweeps', [], async (page) => {
+      await page.fill('input[name=mass_ratios]', '3, 25');
+      await page.fill('input[name=targets_x]', '0, 1');
+      await page.fill('input[name=targets_y]', '1, 2');
+      await page.fill('input[name="base.movement_time_s"]', '10');
+      await page.fill('input[name="base.servoing.max_servos"]', '2');
+      await page.click('form.sweep-form button[type=submit]');
+      await page.waitForSelector('#sweep-detail[data-state=succeeded]', { timeout: 60000 });
+      await page.waitForFunction(() => document.querySelectorAll('table.heatmap .cell.done, table.heatmap .cell.failed').length === 8);
+      assert.equal(await page.locator('table.heatmap').count(), 2);
+      assert.deepEqual(await page.locator('table.heatmap').evaluateAll((ts) => ts.map((t) => t.dataset.massRatio)), ['3', '25']);
+      const texts = await page.locator('table.heatmap .cell.done .errs').allTextContents();
+      assert.ok(texts.length > 0);
+      for (const t of texts) assert.match(t, /^\d+(\.\d+)?(:\d+(\.\d+)?)*$/);
+      // the list shows its progress
+      await page.waitForSelector('.sweeps-list .progress-text');
+      // filter by mass ratio: one table left
+      await page.selectOption('select[name=mass_ratio]', '25');
+      await page.waitForFunction(() => document.querySelectorAll('table.heatmap').length === 1);
+      assert.equal(await page.getAttribute('table.heatmap', 'data-mass-ratio'), '25');
+      // the CSV link is the API's
+      const href = await page.getAttribute('a.csv', 'href');
+      assert.match(href, /format=csv/);
+      const csv = await fetch(new URL(href, baseUrl));
+      assert.equal(csv.status, 200);
+      assert.match(await csv.text(), /^index,mass_ratio/);
+      await page.selectOption('select[name=mass_ratio]', '');
+      await page.waitForFunction(() => document.querySelectorAll('table.heatmap').length === 2);
+    });
+  });
+
+  test('a tiny study shows its convergence, its coefficients and Figs. 14-16', async () => {
+    await withPage('study', '#/studies', [], async (page) => {
+      await page.fill('input[name="training.mass_ratios"]', '3');
+      await page.fill('input[name="training.x_m"]', '1, -1');
+      await page.fill('input[name="training.y_m"]', '1, 2');
+      await page.fill('input[name="validation.mass_ratios"]', '3');
+      await page.fill('input[name="validation.x_m"]', '0.5');
+      await page.fill('input[name="validation.y_m"]', '1.5');
+      await page.fill('input[name=movement_time_s]', '5');
+      await page.fill('input[name=max_servos]', '0');
+      for (const c of ['k0', 'c0']) await page.uncheck(`input[name="fit.${c}"]`);
+      await page.fill('input[name="a0.lower"]', '40');
+      await page.fill('input[name="a0.upper"]', '70');
+      await page.fill('input[name="optimizer.maxeval"]', '6');
+      await page.click('form.study-form button[type=submit]');
+      await page.waitForSelector('#study-detail .state-succeeded', { timeout: 90000 });
+      await page.waitForSelector('[data-plot=convergence] .uplot canvas');
+      await page.waitForFunction(() => document.querySelector('[data-plot=convergence]').dataset.evaluations === '6');
+      const names = await page.locator('#coefficient-table tbody tr').evaluateAll((rs) => rs.map((r) => r.dataset.name));
+      assert.deepEqual(names, ['a0', 'a1']);
+      const paperA0 = await page.textContent('#coefficient-table tr[data-name=a0] td:nth-child(2)');
+      assert.equal(paperA0, '55');
+      const fitted = await page.textContent('#coefficient-table tr[data-name=a0] td:nth-child(6)');
+      assert.ok(Number.isFinite(Number(fitted)), `fitted a0: ${fitted}`);
+      await page.waitForFunction(() => document.querySelectorAll('.figs .uplot').length === 3);
+      await page.waitForSelector('#objective-table');
+      await page.check('input[name=log_scale]');
+      await page.waitForSelector('[data-plot=convergence] .uplot canvas');
+    });
+  });
+
+  test('the queue lists work by state and cancels it', async () => {
+    const created = await api('POST', '/studies', {
+      training: { base: { movement_time_s: 5, servoing: { max_servos: 0 } }, axes: { targets: [[1, 1], [-1, 2]] } },
+      coefficients: { a0: {}, a1: {} },
+      optimizer: { algorithm: 'BOBYQA', maxeval: 100000, xtol_rel: 0, ftol_rel: 0 },
+    });
+    assert.equal(created.status, 202, JSON.stringify(created.body));
+    await withPage('queue', '#/queue', [], async (page) => {
+      const row = page.locator(`.queue-section[data-kind=studies] tr[data-id="${created.body.id}"]`);
+      await row.waitFor({ timeout: 20000 });
+      await row.locator('button[data-action=cancel]').click();
+      await page.locator('.queue-section[data-kind=studies] button.chip[data-state=cancelled]').click();
+      await page.locator(`.queue-section[data-kind=studies] tr[data-id="${created.body.id}"][data-state=cancelled]`).waitFor({ timeout: 30000 });
+      const st = await api('GET', `/studies/${created.body.id}`);
+      assert.equal(st.body.state, 'cancelled');
+    });
+  });
+});
