@@ -6,14 +6,12 @@
 #include "floatarm/server/codec/json_scenario.hpp"
 #include "floatarm/server/codec/json_study.hpp"
 #include "floatarm/server/codec/json_sweep.hpp"
-#include "floatarm/server/codec/json_sweep_results.hpp"
 #include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/server/service/job_trajectory.hpp"
 #include "floatarm/server/service/point_summary.hpp"
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/server/service/views.hpp"
 #include "request_body.hpp"
-#include "floatarm/study/aggregates.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 
 namespace floatarm::server::service {
@@ -175,10 +173,7 @@ Json Service::sweep(std::int64_t id) {
   const store::SweepRow row = found(store_.sweep(id), "sweep", id);
   Json out = sweep_json(row);
   out["spec"] = Json::parse(row.spec_json);
-  const auto grid = grids_.get(id, row.spec_json);
-  std::vector<study::PointResult> points;
-  for (const store::PointRow& p : store_.finished_points(id)) points.push_back(rebuild_point_result(*grid, p));
-  out["aggregates"] = codec::aggregates_to_json(study::aggregate(*grid, points));
+  out["aggregates"] = aggregates_.get(store_, grids_, row);
   return out;
 }
 
