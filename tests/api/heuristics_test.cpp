@@ -67,8 +67,12 @@ TEST_F(Heuristics, UpdateStartFollowsEq43AndDistanceFactorEq44) {
     EXPECT_NEAR(base, t_u_base(c, r), 1e-12) << "R_M " << r;
     EXPECT_GE(base, c.a0);
     EXPECT_LE(base, c.a0 + c.a1);
-    if (e == 0 && r > 0) {
-      EXPECT_GT(base, previous_base) << "T_u rises with R_M, at " << r;
+    if (e == 0 && r > 0) {  // rising, until it reaches a0 + a1 in doubles
+      if (previous_base < c.a0 + c.a1) {
+        EXPECT_GT(base, previous_base) << "T_u rises with R_M, at " << r;
+      } else {
+        EXPECT_EQ(base, previous_base) << "T_u stays at a0 + a1, at " << r;
+      }
     }
     if (e == 0) previous_base = base;
     // eq 44, and eq 45 with its clamp to T_last.

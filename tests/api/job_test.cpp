@@ -139,7 +139,7 @@ TEST_F(Jobs, TrajectoryJsonAndCsvAreConsistentWithTheCli) {
   ASSERT_TRUE(chain.is_array());
   ASSERT_EQ(chain.size(), rows.size());
   const std::size_t points = chain[0].size();
-  EXPECT_EQ(points, 4u) << "base origin, 2 joint axes, end-effector";
+  EXPECT_EQ(points, 4u) << "base origin, 2 joint axes, end-effector: " << chain[0].dump();
   const auto distance = [](const Json& a, const Json& b) {
     double s = 0;
     for (int i = 0; i < 3; ++i) {
@@ -165,9 +165,10 @@ TEST_F(Jobs, TrajectoryJsonAndCsvAreConsistentWithTheCli) {
           << "row " << k << " segment " << p;
     }
   }
-  // The paper's arm: two 2 m links.
-  EXPECT_NEAR(lengths[1], 2.0, 1e-9);
-  EXPECT_NEAR(lengths[2], 2.0, 1e-9);
+  // The paper's arm: two 2 m links, the last two segments.
+  ASSERT_GE(lengths.size(), 2u);
+  EXPECT_NEAR(lengths[lengths.size() - 2], 2.0, 1e-9);
+  EXPECT_NEAR(lengths[lengths.size() - 1], 2.0, 1e-9);
 
   ASSERT_EQ(t["target_m"].size(), 3u);
   EXPECT_EQ(t["target_m"][0], 0.0);

@@ -95,7 +95,9 @@ TEST_F(Sweeps, TinySweepMatchesTheCli) {
     if (reply.status != 200) return out;
     Json body = reply.json();
     for (Json& item : body["items"]) out.push_back(item["index"].get<int>());
-    EXPECT_EQ(body["total"], out.size()) << query;
+    if (query.find("limit=") == std::string::npos) {
+      EXPECT_EQ(body["total"], out.size()) << query;
+    }
     return out;
   };
   const auto expected_indices = [&](auto keep) {
@@ -123,9 +125,18 @@ TEST_F(Sweeps, TinySweepMatchesTheCli) {
   EXPECT_TRUE(indices("state=failed").empty());
   EXPECT_TRUE(indices("state=queued").empty());
   EXPECT_EQ(indices("limit=3&offset=3"), (std::vector<int>{3, 4, 5}));
-  EXPECT_EQ(indices("mass_ratio=25&limit=2&offset=1").size(), 2u);
+  const std::vector<int> heavy = expected_indices([](Json& p) { return p["mass_ratio"] == 25.0; });
+  ASSERT_EQ(heavy.size(), 4u);
+  EXPECT_EQ(indices("mass_ratio=25&limit=2&offset=1"), std::vector<int>(heavy.begin() + 1, heavy.begin() + 3));
+  {
+    Json page = http.get(url + "/results?mass_ratio=25&limit=2&offset=1").json();
+    EXPECT_EQ(page["total"], 4) << "total counts every match, not the page";
+    EXPECT_EQ(page["limit"], 2);
+    EXPECT_EQ(page["offset"], 1);
+  }
 
-  // CSV: the CLI's columns and values, point by point.
+  // CSV: docs/api.md does not list its columns; those it shares with the
+  // CLI's --output-csv (at least these) hold the CLI's values, point by point.
   const Reply csv = http.get(url + "/results?format=csv");
   ASSERT_EQ(csv.status, 200) << csv.describe();
   const std::vector<std::string> api_lines = csv_lines(csv.body);
@@ -135,8 +146,10 @@ TEST_F(Sweeps, TinySweepMatchesTheCli) {
   const std::vector<std::string> cli_header = csv_fields(cli_lines[0]);
   std::map<std::string, std::size_t> api_column;
   for (std::size_t c = 0; c < api_header.size(); ++c) api_column[api_header[c]] = c;
-  for (const std::string& name : cli_header) {
-    EXPECT_TRUE(api_column.count(name)) << "the API CSV lacks the CLI's column " << name << ": "
+  for (const char* name : {"index", "mass_ratio", "target_x_m", "target_y_m", "target_z_m",
+                           "schedule_index", "termination", "errors_cm", "final_error_m", "servos",
+                           "num_updates", "energy_J", "error"}) {
+    EXPECT_TRUE(api_column.count(name)) << "the API CSV lacks the column " << name << ": "
                                         << api_lines[0];
   }
   for (std::size_t k = 1; k < cli_lines.size(); ++k) {
