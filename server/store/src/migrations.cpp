@@ -16,9 +16,12 @@ namespace {
 // Indices are chosen for the hot statements:
 // - claims: (state, id) for jobs and studies, (sweep_id, state, point_index)
 //   for points, so each claim is one index seek;
-// - point filters: one index per leading filter column after sweep_id; each
-//   holds the other filter columns, the state and point_index, so a filtered
-//   COUNT(*) and the page's index list are read from the index alone;
+// - point filters: one index per leading filter column after sweep_id, each
+//   holding the other filter columns and point_index, so a filtered COUNT(*)
+//   and the page's index list are read from the index alone. They leave out
+//   the state on purpose: a batch of results for consecutive points would
+//   otherwise move entries scattered over four indices (measured: 8 times
+//   slower finish_points); a state filter on top reads the candidate rows;
 // - queued_units(): queue_totals, kept by triggers on jobs and studies, plus
 //   the counters of the sweeps that are not final (few rows).
 constexpr std::string_view kInitialSchema = R"sql(
@@ -93,13 +96,13 @@ CREATE TABLE sweep_points (
 );
 CREATE INDEX sweep_points_by_state ON sweep_points (sweep_id, state, point_index);
 CREATE INDEX sweep_points_by_mass_ratio ON sweep_points
-  (sweep_id, mass_ratio, target_x_m, target_y_m, schedule_index, state, point_index);
+  (sweep_id, mass_ratio, target_x_m, target_y_m, schedule_index, point_index);
 CREATE INDEX sweep_points_by_target ON sweep_points
-  (sweep_id, target_x_m, target_y_m, mass_ratio, schedule_index, state, point_index);
+  (sweep_id, target_x_m, target_y_m, mass_ratio, schedule_index, point_index);
 CREATE INDEX sweep_points_by_target_y ON sweep_points
-  (sweep_id, target_y_m, mass_ratio, schedule_index, state, point_index);
+  (sweep_id, target_y_m, mass_ratio, schedule_index, point_index);
 CREATE INDEX sweep_points_by_schedule ON sweep_points
-  (sweep_id, schedule_index, mass_ratio, state, point_index);
+  (sweep_id, schedule_index, mass_ratio, point_index);
 
 CREATE TABLE studies (
   id INTEGER PRIMARY KEY,

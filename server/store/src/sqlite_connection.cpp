@@ -112,6 +112,10 @@ Connection::Connection(std::string path) : path_(std::move(path)) {
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
     exec("PRAGMA foreign_keys=ON");
+    // 32 MiB of page cache (an upper bound, filled on use) instead of 2 MiB:
+    // a sweep of 100 000 points with its indices is about 35 MB, and a smaller
+    // cache spills dirty pages to the WAL repeatedly while one is inserted.
+    exec("PRAGMA cache_size=-32768");
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;

@@ -14,22 +14,42 @@ constexpr double kTargetToleranceM = 1e-9;
 
 // The WHERE clause of a point filter (parameters from ?4 on; ?1 is the
 // sweep, ?2 and ?3 the page) and the index that answers it. The index is
-// chosen here rather than by the planner, which without statistics prefers
-// the state index even when a target or mass-ratio index reads 10 times fewer
-// entries. Each filter index holds every filter column, the state and
-// point_index, so both the count and the page's index list are index-only.
+// chosen here rather than by the planner, which has no statistics. The filter
+// indices hold every filter column and point_index but not the state (see
+// migrations.cpp), so a state filter combined with others reads the
+// candidates' rows: when the sweep's counters say that state holds at most a
+// tenth of the points, the state index likely gives the fewer candidates.
 struct FilterSql {
   std::string index;
   std::string where;
 };
 
-FilterSql filter_sql(const PointFilter& filter) {
+std::uint64_t count_in_state(const PointCounts& counts, State state) {
+  switch (state) {
+    case State::Queued: return counts.queued;
+    case State::Running: return counts.running;
+    case State::Succeeded: return counts.succeeded;
+    case State::Failed: return counts.failed;
+    case State::Cancelled: return counts.cancelled;
+  }
+  return 0;
+}
+
+FilterSql filter_sql(const PointFilter& filter, const PointCounts& counts) {
   FilterSql sql;
-  if (filter.target_x_m) sql.index = "sweep_points_by_target";
-  else if (filter.mass_ratio) sql.index = "sweep_points_by_mass_ratio";
-  else if (filter.target_y_m) sql.index = "sweep_points_by_target_y";
-  else if (filter.schedule_index) sql.index = "sweep_points_by_schedule";
-  else if (filter.state) sql.index = "sweep_points_by_state";
+  if (filter.state && count_in_state(counts, *filter.state) * 10 <= counts.total()) {
+    sql.index = "sweep_points_by_state";
+  } else if (filter.target_x_m) {
+    sql.index = "sweep_points_by_target";
+  } else if (filter.mass_ratio) {
+    sql.index = "sweep_points_by_mass_ratio";
+  } else if (filter.target_y_m) {
+    sql.index = "sweep_points_by_target_y";
+  } else if (filter.schedule_index) {
+    sql.index = "sweep_points_by_schedule";
+  } else if (filter.state) {
+    sql.index = "sweep_points_by_state";
+  }
   sql.where = "sweep_id = ?1";
   if (filter.state) sql.where += " AND state = ?4";
   if (filter.mass_ratio) sql.where += " AND mass_ratio BETWEEN ?5 AND ?6";
@@ -59,17 +79,6 @@ void bind_filter(sqlite::Statement& statement, std::int64_t sweep_id, const Poin
 
 bool filters_beyond_state(const PointFilter& filter) {
   return filter.mass_ratio || filter.target_x_m || filter.target_y_m || filter.schedule_index;
-}
-
-std::uint64_t count_in_state(const PointCounts& counts, State state) {
-  switch (state) {
-    case State::Queued: return counts.queued;
-    case State::Running: return counts.running;
-    case State::Succeeded: return counts.succeeded;
-    case State::Failed: return counts.failed;
-    case State::Cancelled: return counts.cancelled;
-  }
-  return 0;
 }
 
 std::optional<SweepRow> read_sweep_by_id(sqlite::Connection& connection, std::int64_t id) {
@@ -115,7 +124,7 @@ PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter,
   PageOf<PointRow> result;
   const auto sweep = read_sweep_by_id(*connection, sweep_id);
   if (!sweep) return result;
-  const FilterSql sql = filter_sql(filter);
+  const FilterSql sql = filter_sql(filter, sweep->counts);
   const std::string indexed_by = sql.index.empty() ? "" : " INDEXED BY " + sql.index;
   {
     // The page's indices come from the filter index alone; only the page's
