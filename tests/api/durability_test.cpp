@@ -10,11 +10,12 @@
 namespace floatarm::apitest {
 namespace {
 
-// A sweep of a few hundred points that runs a few seconds on 2 workers
-// (fewer, shorter points under the sanitizers).
+// A sweep of a few hundred points: about 1.2 s of CPU in a release build, so
+// 0.6 s on 2 idle workers and a few seconds on a loaded machine (fewer points
+// under the sanitizers).
 Json durable_sweep() {
   Json doc;
-  doc["base"]["movement_time_s"] = kSanitized ? 40 : 120;
+  doc["base"]["movement_time_s"] = 40;
   doc["base"]["servoing"]["max_servos"] = 1;
   doc["axes"]["mass_ratios"] = kSanitized ? Json({3, 25}) : Json({3, 10, 25});
   doc["axes"]["targets"] = {{"x_m", {{"from", -2}, {"to", 2}, {"step", 0.5}}},
@@ -49,7 +50,8 @@ class Durability : public ApiTest {
   // succeeded, each equal to the CLI's run of the same document. Returns the
   // attempts per index.
   std::vector<int> expect_complete_and_equal_to_cli(Api& http, const std::string& url,
-                                                    const Json& doc, int total) {
+                                                    const Json& doc, int total,
+                                                    bool compare_with_cli = true) {
     std::vector<Json> items = all_results(http, url, total);
     EXPECT_EQ(items.size(), static_cast<std::size_t>(total));
     std::vector<int> attempts(static_cast<std::size_t>(total), 0);
@@ -68,6 +70,7 @@ class Durability : public ApiTest {
       EXPECT_EQ(*seen.rbegin(), total - 1);
     }
 
+    if (!compare_with_cli) return attempts;
     const fs::path file = write("sweep.json", doc.dump());
     const CliRun cli = run_cli({"sweep", "--threads", "2", "--output-json",
                                 (dir_ / "cli.json").string(), file.string()});
@@ -173,7 +176,9 @@ TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
   ASSERT_TRUE(final) << sweep.dump();
   EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
   EXPECT_EQ(count_of(sweep, "succeeded"), total);
-  const std::vector<int> attempts = expect_complete_and_equal_to_cli(again, url, doc, total);
+  // (The kill -9 test compares the points with the CLI; here completeness will do.)
+  const std::vector<int> attempts =
+      expect_complete_and_equal_to_cli(again, url, doc, total, /*compare_with_cli=*/false);
   // SIGTERM lets running points finish: none is run twice.
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     EXPECT_EQ(attempts[i], 1) << "point " << i;
