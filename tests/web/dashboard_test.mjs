@@ -224,7 +224,8 @@ describe('dashboard', () => {
       assert.match(href, /format=csv/);
       const csv = await fetch(new URL(href, baseUrl));
       assert.equal(csv.status, 200);
-      assert.match(await csv.text(), /^index,mass_ratio/);
+      const header = (await csv.text()).split('\n')[0].split(',');
+      for (const c of ['index', 'mass_ratio', 'target_x_m', 'target_y_m', 'errors_cm']) assert.ok(header.includes(c), `CSV header ${header}`);
       await page.selectOption('select[name=mass_ratio]', '');
       await page.waitForFunction(() => document.querySelectorAll('table.heatmap').length === 2);
     });
@@ -262,10 +263,11 @@ describe('dashboard', () => {
   });
 
   test('the queue lists work by state and cancels it', async () => {
+    // a study that would run for an hour: a global search with no tolerance
     const created = await api('POST', '/studies', {
-      training: { base: { movement_time_s: 5, servoing: { max_servos: 0 } }, axes: { targets: [[1, 1], [-1, 2]] } },
+      training: { base: {}, axes: { targets: { x_m: [-1, 0, 1], y_m: [1, 2], z_m: 0 } } },
       coefficients: { a0: {}, a1: {} },
-      optimizer: { algorithm: 'BOBYQA', maxeval: 100000, xtol_rel: 0, ftol_rel: 0 },
+      optimizer: { algorithm: 'DIRECT_L', maxeval: 100000, xtol_rel: 0, ftol_rel: 0 },
     });
     assert.equal(created.status, 202, JSON.stringify(created.body));
     await withPage('queue', '#/queue', [], async (page) => {

@@ -87,7 +87,7 @@ export function createQueueView(root) {
           renderKind(kind);
         },
       }, 'cancel'))));
-    sections[kind].replaceChildren(
+    put(sections[kind], 
       h('h2', {}, k.title),
       h('div', { class: 'chips' },
         chip('active', 'queued + running', (c.queued || 0) + (c.running || 0)),

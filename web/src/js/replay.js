@@ -38,7 +38,16 @@ export class Replay {
     this.phiCol = col('base_phi_rad');
     // chain_m[k]: base origin, each joint axis, end-effector. A joint that sits
     // at the base origin (or on the previous point) adds nothing to draw.
-    this.chain = traj.chain_m.map((c) => c.filter((p, i) => i === 0 || Math.hypot(p[0] - c[i - 1][0], p[1] - c[i - 1][1], (p[2] || 0) - (c[i - 1][2] || 0)) > 1e-9));
+    // A sample whose state was not finite has an empty chain (or nulls): it
+    // shows the last drawable one.
+    const finite = (c) => Array.isArray(c) && c.length >= 2 && c.every((p) => p && Number.isFinite(p[0]) && Number.isFinite(p[1]));
+    let last = null;
+    this.chain = (traj.chain_m || []).map((c) => {
+      if (finite(c)) last = c.filter((p, i) => i === 0 || Math.hypot(p[0] - c[i - 1][0], p[1] - c[i - 1][1], (p[2] || 0) - (c[i - 1][2] || 0)) > 1e-9);
+      return last;
+    });
+    const firstGood = this.chain.find((c) => c);
+    this.chain = this.chain.map((c) => c || firstGood || [[0, 0, 0], [0, 0, 0]]);
     this.n = this.times.length;
     this.index = 0;
     this.playing = false;

@@ -303,7 +303,8 @@ export function createRunView(root) {
     mk('End-effector distance to the target', 'error (cm)', () => ({
       series: [{ label: 'error', color: PALETTE[3] }],
       data: [traj.chain_m.map((c) => {
-        const e = c[c.length - 1];
+        const e = c && c.length ? c[c.length - 1] : null;
+        if (!e || e[0] === null || e[1] === null) return null;
         return 100 * Math.hypot(e[0] - tg[0], e[1] - tg[1], (e[2] || 0) - (tg[2] || 0));
       })],
     }));

@@ -248,7 +248,9 @@ export function createStudiesView(root) {
   }
 
   function renderHead(c, st) {
-    const stopBtn = !FINISHED.has(st.state)
+    const stopBtn = !FINISHED.has(st.state) && st.cancel_requested
+      ? h('span', { class: 'muted' }, 'stopping at the next evaluation…')
+      : !FINISHED.has(st.state)
       ? h('button', { type: 'button', class: 'danger', name: 'stop', onclick: async (ev) => {
         ev.target.disabled = true;
         try { await post(`/studies/${c.id}/cancel`); } catch (e) { c.head.append(h('span', { class: 'form-error inline' }, e.message)); }

@@ -121,8 +121,9 @@ function heatmaps(points, scheduleLabels) {
 function cell(p) {
   const r = p.result;
   const tgt = `target (${fmt(p.target_m[0] * 100, 4)}, ${fmt(p.target_m[1] * 100, 4)}) cm, point ${p.index}`;
-  if (p.state === 'failed' || (r && p.error)) {
-    return h('div', { class: 'cell failed', title: `${tgt}\n${p.error || 'failed'}`, 'data-state': 'failed' }, '✕');
+  if (p.state === 'failed' || p.error) {
+    const e = p.error ? (typeof p.error === 'string' ? p.error : `${p.error.field ? `${p.error.field}: ` : ''}${p.error.error}`) : 'failed';
+    return h('div', { class: 'cell failed', title: `${tgt}\n${e}`, 'data-state': 'failed' }, '✕');
   }
   if (!r) return h('div', { class: `cell pending`, title: `${tgt}\n${p.state}`, 'data-state': p.state }, p.state === 'running' ? '…' : '');
   const finalCm = r.final_error_m === null ? null : r.final_error_m * 100;
