@@ -18,6 +18,7 @@
 #include "floatarm/study/study.hpp"
 #include "input_output.hpp"
 #include "progress_bar.hpp"
+#include "study_report.hpp"
 
 namespace floatarm::server::cli {
 namespace {
@@ -120,16 +121,19 @@ std::string summary_text(const study::StudyResult& r) {
 }
 
 int run(const ParsedArguments& args) {
+  const StudyRunClock clock;
   const codec::StudyDocument document = codec::study_document_from_json(read_json(args.positionals()[0]));
   const std::vector<study::CoefficientSpec> resolved = study::resolve_coefficients(document.study.coefficients);
   std::vector<study::Coefficient> names;
   for (const study::CoefficientSpec& c : resolved) names.push_back(c.name);
 
   study::InMemoryEvaluationStore store;
+  study::InMemoryEvaluationCache cache;
   Progress progress(names, document.study.optimizer.stopping.max_evaluations);
   study::StudyOptions options;
   options.threads = document.threads;
   options.store = &store;
+  options.cache = &cache;
   options.observer = &progress;
   const study::StudyResult result = study::run_study(document.study, options);
   progress.finish();
@@ -144,12 +148,17 @@ int run(const ParsedArguments& args) {
     write_text(json_file, codec::format_json(out));
   }
   write_text(std::nullopt, summary_text(result));
+  if (const auto report = args.value("--report"); report && !result.cancelled) {
+    write_study_report(*report, args.positionals()[0], document.study, result, records, cache, document.threads,
+                       clock);
+  }
   return result.best ? kExitOk : kExitFailure;
 }
 
 constexpr OptionSpec kOptions[] = {
     {"--output-json", "FILE", "write the result (fitted vs paper coefficients, objectives) as JSON to FILE"},
     {"--output-csv", "FILE", "write one CSV row per evaluation to FILE"},
+    {"--report", "FILE", "write the refit report (markdown, docs/refit-report.md for the default study) to FILE"},
 };
 
 }  // namespace
@@ -158,12 +167,16 @@ const Command& study_command() {
   static const Command command{
       "study",
       "fit the heuristic's coefficients with NLopt over a training sweep and validate them",
-      "study [--output-json FILE] [--output-csv FILE] <study.json>",
+      "study [--output-json FILE] [--output-csv FILE] [--report FILE] <study.json>",
       "Reads a study (docs/sweep-format.md: training and validation sweeps, the coefficients\n"
       "to fit, the objective and the NLopt optimizer), runs the optimisation with progress\n"
       "on stderr (evaluations done of maxeval, each new best), then evaluates the paper's and\n"
       "the fitted coefficients on training and validation and prints them with NLopt's\n"
-      "result code. --output-csv writes every evaluation; --output-json the result.\n"
+      "result code. --output-csv writes every evaluation; --output-json the result;\n"
+      "--report the refit report: paper against fitted on both grids, per mass ratio, the\n"
+      "formulas of Figs. 14-16 and a reading (run from the repository root, so it can name\n"
+      "the commit). The default study's: floatarm study --report docs/refit-report.md\n"
+      "examples/studies/default-study.json\n"
       "Exit code 0 when some evaluation succeeded, 1 when none did, 2 for bad input.",
       kOptions,
       1,
