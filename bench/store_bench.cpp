@@ -1,0 +1,265 @@
+// The SQLite store of `floatarm serve` (issue 5, "Durability"):
+// - finish_points throughput: a worker's batch of results in one transaction
+//   (claims are made first, outside the timing); target >= 50 000 rows/s;
+// - points(): one page of 100 plus the filtered total over a sweep of
+//   100 000 stored points, by filter; target < 20 ms per query;
+// - queued_units() (on every submission); target < 1 ms;
+// - insert_sweep of 100 000 points (every point a row before the 202).
+// Files live in a fresh folder under the system temporary directory, removed
+// at exit. Wall-clock time (the work is SQLite's I/O as much as CPU).
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "floatarm/server/store/store.hpp"
+
+namespace floatarm::bench {
+namespace {
+
+using server::store::NewPoint;
+using server::store::Page;
+using server::store::PointFilter;
+using server::store::PointOutcome;
+using server::store::State;
+using server::store::Store;
+
+class BenchFolder {
+ public:
+  BenchFolder() {
+    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    path_ = std::filesystem::temp_directory_path() /
+            ("floatarm-store-bench-" + std::to_string(stamp));
+    std::filesystem::create_directories(path_);
+  }
+  ~BenchFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+BenchFolder& folder() {
+  static BenchFolder instance;
+  return instance;
+}
+
+// 10 mass ratios x 20 x 20 targets x 25 schedules = 100 000 points, the
+// server's --max-sweep-points.
+constexpr int kMassRatios = 10, kTargetsX = 20, kTargetsY = 20, kSchedules = 25;
+
+double mass_ratio_of(int i) { return 1.0 + 2.5 * i; }
+double target_x_of(int i) { return -1.0 + 0.1 * i; }
+double target_y_of(int i) { return -1.0 + 0.1 * i; }
+
+std::vector<NewPoint> grid_100k() {
+  std::vector<NewPoint> points;
+  points.reserve(kMassRatios * kTargetsX * kTargetsY * kSchedules);
+  for (int s = 0; s < kSchedules; ++s) {
+    for (int m = 0; m < kMassRatios; ++m) {
+      for (int x = 0; x < kTargetsX; ++x) {
+        for (int y = 0; y < kTargetsY; ++y) {
+          NewPoint point;
+          point.index = points.size();
+          point.mass_ratio = mass_ratio_of(m);
+          point.target_x_m = target_x_of(x);
+          point.target_y_m = target_y_of(y);
+          point.schedule_index = s - 1;
+          points.push_back(point);
+        }
+      }
+    }
+  }
+  return points;
+}
+
+PointOutcome outcome_for(std::uint64_t index) {
+  PointOutcome outcome;
+  outcome.index = index;
+  if (index % 10 == 9) {
+    outcome.state = State::Failed;
+    outcome.error = "inverse kinematics failed: target out of reach";
+    outcome.error_field = "axes.targets";
+    return outcome;
+  }
+  outcome.state = State::Succeeded;
+  outcome.summary.termination = "converged";
+  outcome.summary.final_error_m = 1.2e-3;
+  outcome.summary.errors_cm_json = "[12.5,1.03,0.12]";
+  outcome.summary.movements_json =
+      "[{\"duration_s\":30,\"error_m\":0.125},{\"duration_s\":6,\"error_m\":0.0103},"
+      "{\"duration_s\":6,\"error_m\":0.0012}]";
+  outcome.summary.servos = 2;
+  outcome.summary.num_updates = 7;
+  outcome.summary.energy_J = 3.75;
+  outcome.summary.wall_time_s = 0.012;
+  return outcome;
+}
+
+// ---------------------------------------------------------------- finish_points
+void BM_FinishPoints(benchmark::State& state) {
+  const auto batch_size = static_cast<std::size_t>(state.range(0));
+  Store store(folder().file("finish-" + std::to_string(batch_size) + ".db"));
+  const auto points = grid_100k();
+  // A multiple of every batch size, so a batch never spans two sweeps.
+  const std::vector<NewPoint> chunk(points.begin(), points.begin() + 256 * 80);
+  std::int64_t sweep = store.insert_sweep("{}", chunk);
+  std::vector<PointOutcome> batch;
+  for (auto _ : state) {
+    state.PauseTiming();
+    batch.clear();
+    while (batch.size() < batch_size) {
+      auto claimed = store.claim_point(sweep, "bench-worker");
+      if (!claimed) {
+        sweep = store.insert_sweep("{}", chunk);
+        continue;
+      }
+      batch.push_back(outcome_for(claimed->index));
+    }
+    state.ResumeTiming();
+    const auto changed = store.finish_points(sweep, "bench-worker", batch);
+    if (changed != batch.size()) {
+      state.SkipWithError("a claimed point did not finish");
+      break;
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(batch_size));
+}
+BENCHMARK(BM_FinishPoints)->Arg(64)->Arg(256)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------- points()
+// One sweep of 100 000 points; the first 60 000 claimed and finished (a tenth
+// of them failed), so state filters split the rows.
+struct QuerySweep {
+  std::unique_ptr<Store> store;
+  std::int64_t sweep = 0;
+};
+
+QuerySweep& query_sweep() {
+  static QuerySweep instance = [] {
+    QuerySweep q;
+    q.store = std::make_unique<Store>(folder().file("query.db"));
+    q.sweep = q.store->insert_sweep("{}", grid_100k());
+    std::vector<PointOutcome> batch;
+    for (int i = 0; i < 60000; ++i) {
+      const auto claimed = q.store->claim_point(q.sweep, "bench-worker");
+      batch.push_back(outcome_for(claimed->index));
+      if (batch.size() == 256) {
+        q.store->finish_points(q.sweep, "bench-worker", batch);
+        batch.clear();
+      }
+    }
+    q.store->finish_points(q.sweep, "bench-worker", batch);
+    return q;
+  }();
+  return instance;
+}
+
+PointFilter filter(std::optional<State> state, std::optional<double> mass_ratio,
+                   std::optional<double> target_x_m, std::optional<double> target_y_m,
+                   std::optional<int> schedule_index) {
+  PointFilter f;
+  f.state = state;
+  f.mass_ratio = mass_ratio;
+  f.target_x_m = target_x_m;
+  f.target_y_m = target_y_m;
+  f.schedule_index = schedule_index;
+  return f;
+}
+
+void run_query(benchmark::State& state, const PointFilter& filter, std::uint64_t offset) {
+  auto& q = query_sweep();
+  std::uint64_t total = 0, rows = 0;
+  for (auto _ : state) {
+    const auto page = q.store->points(q.sweep, filter, Page{100, offset});
+    total = page.total;
+    rows = page.items.size();
+    benchmark::DoNotOptimize(page.items.data());
+  }
+  state.counters["total"] = static_cast<double>(total);
+  state.counters["page_rows"] = static_cast<double>(rows);
+}
+
+void BM_PointsQuery_NoFilter_DeepOffset(benchmark::State& state) {
+  run_query(state, PointFilter{}, 50000);
+}
+void BM_PointsQuery_State(benchmark::State& state) {
+  run_query(state, filter(State::Succeeded, {}, {}, {}, {}), 0);
+}
+void BM_PointsQuery_StateAndMassRatio(benchmark::State& state) {
+  run_query(state, filter(State::Succeeded, mass_ratio_of(3), {}, {}, {}), 0);
+}
+void BM_PointsQuery_StateAndMassRatio_LastPage(benchmark::State& state) {
+  run_query(state, filter(State::Succeeded, mass_ratio_of(3), {}, {}, {}), 5300);
+}
+void BM_PointsQuery_MassRatio(benchmark::State& state) {
+  run_query(state, filter({}, mass_ratio_of(7), {}, {}, {}), 0);
+}
+void BM_PointsQuery_TargetXY(benchmark::State& state) {
+  run_query(state, filter({}, {}, target_x_of(4), target_y_of(11), {}), 0);
+}
+void BM_PointsQuery_TargetY(benchmark::State& state) {
+  run_query(state, filter({}, {}, {}, target_y_of(11), {}), 0);
+}
+void BM_PointsQuery_Schedule(benchmark::State& state) {
+  run_query(state, filter({}, {}, {}, {}, 12), 0);
+}
+void BM_PointsQuery_Queued_Schedule(benchmark::State& state) {
+  run_query(state, filter(State::Queued, {}, {}, {}, 20), 0);
+}
+void BM_PointsQuery_AllFilters(benchmark::State& state) {
+  run_query(state,
+            filter(State::Succeeded, mass_ratio_of(2), target_x_of(5), target_y_of(6), 3),
+            0);
+}
+void BM_PointsQuery_NoMatch(benchmark::State& state) {
+  run_query(state, filter(State::Failed, 999.0, {}, {}, {}), 0);
+}
+BENCHMARK(BM_PointsQuery_NoFilter_DeepOffset)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_State)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_StateAndMassRatio)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_StateAndMassRatio_LastPage)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_MassRatio)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_TargetXY)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_TargetY)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_Schedule)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_Queued_Schedule)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_AllFilters)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointsQuery_NoMatch)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------- queued_units()
+// Runs on every submission (the queue limit): on the 100 000-point sweep,
+// 40 000 of its points still queued.
+void BM_QueuedUnits(benchmark::State& state) {
+  auto& q = query_sweep();
+  std::uint64_t queued = 0;
+  for (auto _ : state) queued = q.store->queued_units();
+  state.counters["queued"] = static_cast<double>(queued);
+}
+BENCHMARK(BM_QueuedUnits)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------- insert_sweep
+void BM_InsertSweep100k(benchmark::State& state) {
+  Store store(folder().file("insert.db"));
+  const auto points = grid_100k();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(store.insert_sweep("{}", points));
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(points.size()));
+}
+BENCHMARK(BM_InsertSweep100k)->Iterations(3)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace floatarm::bench
+
+BENCHMARK_MAIN();
