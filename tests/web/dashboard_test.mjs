@@ -198,6 +198,27 @@ describe('dashboard', () => {
     });
   });
 
+  test('sweep and study errors are shown by the fields they name', async () => {
+    const sweepError = await api('POST', '/sweeps', { axes: { mass_ratios: [3, -1] } });
+    assert.equal(sweepError.status, 422);
+    await withPage('sweep-error', '#/sweeps', [/status of 422/], async (page) => {
+      await page.fill('input[name=mass_ratios]', '3, -1');
+      await page.click('form.sweep-form button[type=submit]');
+      const msg = page.locator('label.field:has(input[name=mass_ratios]) .field-error');
+      await msg.waitFor({ timeout: 10000 });
+      assert.equal((await msg.textContent()).trim(), sweepError.body.error);
+    });
+    await withPage('study-error', '#/studies', [/status of 422/], async (page) => {
+      for (const c of ['k0', 'c0']) await page.uncheck(`input[name="fit.${c}"]`);
+      await page.fill('input[name="a0.lower"]', '70');
+      await page.fill('input[name="a0.upper"]', '40');
+      await page.click('form.study-form button[type=submit]');
+      const msg = page.locator('td.field:has(input[name="a0.upper"]) .field-error');
+      await msg.waitFor({ timeout: 10000 });
+      assert.match(await msg.textContent(), /upper/);
+    });
+  });
+
   test('a tiny sweep is drawn as a heatmap per mass ratio', async () => {
     await withPage('sweep', '#/sweeps', [], async (page) => {
       await page.fill('input[name=mass_ratios]', '3, 25');

@@ -105,7 +105,8 @@ export function showError(form, err) {
     return;
   }
   const box = form.querySelector('.form-error');
-  const text = (field ? `${field}: ` : '') + err.message + (err.status ? ` (HTTP ${err.status})` : '');
+  const hint = err.status === 401 ? ' Enter the server\'s token at the top right.' : '';
+  const text = (field ? `${field}: ` : '') + err.message + (err.status ? ` (HTTP ${err.status})` : '') + hint;
   if (box) {
     box.textContent = text;
     box.hidden = false;

@@ -242,19 +242,33 @@ export function createRunView(root) {
     const cols = traj.columns;
     const t = traj.rows.map((r) => r[cols.indexOf('time_s')]);
     const movements = traj.movements || (job.result && job.result.movements) || [];
-    const markers = () => [
+    // the replay's time is drawn on the time plots as a dark line
+    let cursorT = null;
+    const timePlots = [];
+    const fixedMarkers = [
       ...movements.map((m) => ({ x: m.start_time_s, color: 'rgba(60,60,60,0.5)', dash: [4, 3] })),
       ...movements.flatMap((m) => (m.update_times_s || []).map((x) => ({ x, color: 'rgba(200,40,40,0.45)' }))),
     ];
+    const markers = () => (cursorT === null ? fixedMarkers : [...fixedMarkers, { x: cursorT, color: '#1d2a3a', width: 1.5 }]);
+    let pending = false;
+    const onTime = (t) => {
+      cursorT = t;
+      if (pending) return;
+      pending = true;
+      requestAnimationFrame(() => {
+        pending = false;
+        for (const u of timePlots) u.redraw(false, false);
+      });
+    };
 
     const replayBox = h('div', { class: 'card replay-card' }, h('h3', {}, 'Replay in the inertial plane'));
     const plotsBox = h('div', { class: 'card plots-card' },
       h('h3', {}, 'Joints against time'),
-      h('p', { class: 'muted small' }, 'Red lines: update instants; dashed grey: movement starts. Desired dashed, actual solid.'));
+      h('p', { class: 'muted small' }, 'Red lines: update instants; dashed grey: movement starts; dark line: the replay\'s time. Desired dashed, actual solid.'));
     const errBox = h('div', { class: 'card errors-card' }, h('h3', {}, 'Error after each movement'));
     put(result, replayBox, plotsBox, errBox);
 
-    me.replay = new Replay(replayBox, traj);
+    me.replay = new Replay(replayBox, traj, { onTime });
     if (traj.stored_samples !== undefined && traj.recorded_samples !== undefined && traj.stored_samples < traj.recorded_samples) {
       replayBox.append(h('p', { class: 'muted small' }, `${traj.stored_samples} of ${traj.recorded_samples} samples stored (decimated).`));
     }
@@ -266,7 +280,9 @@ export function createRunView(root) {
       const box = h('div', { class: 'plot', 'data-plot': title });
       plotsBox.append(box);
       const { series, data } = build();
-      me.plots.push(plot(box, { title, xLabel: 'time (s)', yLabel, series, data: [t, ...data], markers, sync: 'run', height: 200 }));
+      const u = plot(box, { title, xLabel: 'time (s)', yLabel, series, data: [t, ...data], markers, sync: 'run', height: 200 });
+      me.plots.push(u);
+      timePlots.push(u);
     };
     const angular = joints.every((j) => j.angular);
     mk('Joint angles', angular ? 'angle (°)' : 'position (rad, m)', () => {

@@ -209,6 +209,7 @@ export function createStudiesView(root) {
     const de16 = numberInput('fig16.delta_e_percent', 100, '', { size: 5 });
     const redraw = h('button', { type: 'button', class: 'small', onclick: () => drawFigs(c, true) }, 'redraw');
     c.rm16 = rm16;
+    for (const el of [rm16, de16]) el.addEventListener('change', () => drawFigs(c, true));
     c.de16 = de16;
     detail.append(h('div', { class: 'card', id: 'study-detail', 'data-id': id },
       c.head, c.info,
@@ -407,6 +408,7 @@ export function createStudiesView(root) {
   return {
     enter(params) {
       if (!listPoll) listPoll = poller(refreshList, 2000);
+      else refreshList().catch(() => {});
       const id = params[0] || null;
       if (id && (!cur || cur.id !== id)) open(id);
       if (!id) {

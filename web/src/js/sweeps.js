@@ -189,14 +189,28 @@ export function createSweepsView(root) {
     return s.map((x, k) => `schedule ${k}: ${x.type}`);
   }
 
-  function massRatioValues(sw) {
+  // The sweep's mass ratios: the spec's list, the aggregates' axis values
+  // (points finished so far) and the points shown.
+  function massRatioValues(sw, points) {
+    const set = new Set();
+    const mr = sw.spec && sw.spec.axes && sw.spec.axes.mass_ratios;
+    if (Array.isArray(mr)) for (const v of mr) set.add(v);
     const a = sw.aggregates && sw.aggregates.axes;
     if (Array.isArray(a)) {
       const m = a.find((x) => x.axis === 'mass_ratio' || x.axis === 'mass_ratios');
-      if (m) return m.values.map((v) => v.value);
+      if (m) for (const v of m.values) if (v.value !== null) set.add(v.value);
     }
-    const mr = sw.spec && sw.spec.axes && sw.spec.axes.mass_ratios;
-    return Array.isArray(mr) ? mr : [];
+    for (const p of points || []) if (p.mass_ratio !== null) set.add(p.mass_ratio);
+    return [...set].sort((x, y) => x - y);
+  }
+
+  function setMassRatioOptions(f, mrs) {
+    const key = mrs.join(',');
+    if (f.mrKey === key) return;
+    f.mrKey = key;
+    const keep = f.mrSel.value;
+    put(f.mrSel, h('option', { value: '' }, 'every R_M'), ...mrs.map((m) => h('option', { value: String(m) }, `R_M = ${m}`)));
+    f.mrSel.value = keep;
   }
 
   // The detail's frame (title, filters, CSV link) is built once per sweep; the
@@ -205,10 +219,9 @@ export function createSweepsView(root) {
 
   function buildFrame(id, sw) {
     const labels = scheduleLabels(sw.spec);
-    const mrs = massRatioValues(sw);
     const f = { id, labels };
     f.stateSel = select('state', [['', 'every state'], ...STATES.map((s) => [s, s])], filters.state);
-    f.mrSel = select('mass_ratio', [['', 'every R_M'], ...mrs.map((m) => [String(m), `R_M = ${m}`])], filters.mass_ratio);
+    f.mrSel = select('mass_ratio', [['', 'every R_M']], '');
     f.schedSel = labels.length > 1 ? select('schedule', [['', 'every schedule'], ...labels.map((l, k) => [String(k), l])], filters.schedule) : null;
     f.csv = h('a', { class: 'button csv', download: `sweep-${id}.csv` }, '⬇ CSV');
     const setCsv = () => f.csv.setAttribute('href', csvUrl(`/sweeps/${id}/results`, { state: filters.state, mass_ratio: filters.mass_ratio, schedule: filters.schedule }));
@@ -243,6 +256,7 @@ export function createSweepsView(root) {
     if (currentId !== id) return false;
     if (!frame || frame.id !== id) frame = buildFrame(id, sw);
     const f = frame;
+    setMassRatioOptions(f, massRatioValues(sw, filters.mass_ratio ? [] : items));
     f.card.dataset.state = sw.state;
     const cancel = !FINISHED.has(sw.state)
       ? h('button', { type: 'button', class: 'danger small', onclick: async () => {
@@ -279,6 +293,7 @@ export function createSweepsView(root) {
   return {
     enter(params) {
       if (!listPoll) listPoll = poller(refreshList, 2000);
+      else refreshList().catch(() => {});
       const id = params[0] || null;
       if (id !== currentId) {
         currentId = id;
