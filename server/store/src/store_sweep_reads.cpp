@@ -1,7 +1,9 @@
 // Reading sweeps and their points: lists, one sweep, and the filtered pages
 // of points the results view pages through.
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "rows.hpp"
 #include "store_impl.hpp"
@@ -125,15 +127,40 @@ PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter,
   const auto sweep = read_sweep_by_id(*connection, sweep_id);
   if (!sweep) return result;
   const FilterSql sql = filter_sql(filter, sweep->counts);
-  const std::string indexed_by = sql.index.empty() ? "" : " INDEXED BY " + sql.index;
+  const std::string from =
+      sql.index.empty() ? " FROM sweep_points" : " FROM sweep_points INDEXED BY " + sql.index;
+
+  if (filter.state && filters_beyond_state(filter)) {
+    // Testing the state reads each candidate's row, so read them once: the
+    // matching indices give the total and the page together.
+    std::vector<std::uint64_t> matching;
+    {
+      auto query = connection->prepare("SELECT point_index" + from + " WHERE " + sql.where);
+      bind_filter(*query, sweep_id, filter);
+      while (query->step()) matching.push_back(query->column_uint64(0));
+    }
+    std::sort(matching.begin(), matching.end());
+    result.total = matching.size();
+    const std::uint64_t first = std::min<std::uint64_t>(page.offset, matching.size());
+    const std::uint64_t last = first + std::min<std::uint64_t>(page.limit, matching.size() - first);
+    auto query = connection->prepare(std::string("SELECT ") + kPointColumns +
+                                     " FROM sweep_points WHERE sweep_id = ?1 AND point_index = ?2");
+    for (std::uint64_t i = first; i < last; ++i) {
+      query->bind(1, sweep_id).bind(2, matching[i]);
+      if (query->step()) result.items.push_back(read_point(*query));
+      query->reset();
+    }
+    snapshot.commit();
+    return result;
+  }
+
   {
-    // The page's indices come from the filter index alone; only the page's
-    // rows are then read from the table.
+    // The page's indices come from the index alone (every filter index holds
+    // point_index); only the page's rows are then read from the table.
     auto query = connection->prepare(
         std::string("SELECT ") + kPointColumns +
-        " FROM sweep_points WHERE sweep_id = ?1 AND point_index IN "
-        "(SELECT point_index FROM sweep_points" + indexed_by + " WHERE " + sql.where +
-        " ORDER BY point_index LIMIT ?2 OFFSET ?3) ORDER BY point_index");
+        " FROM sweep_points WHERE sweep_id = ?1 AND point_index IN (SELECT point_index" + from +
+        " WHERE " + sql.where + " ORDER BY point_index LIMIT ?2 OFFSET ?3) ORDER BY point_index");
     bind_filter(*query, sweep_id, filter);
     query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
     while (query->step()) result.items.push_back(read_point(*query));
@@ -143,8 +170,7 @@ PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter,
     result.total = filter.state ? count_in_state(sweep->counts, *filter.state)
                                 : sweep->counts.total();
   } else {
-    auto count = connection->prepare("SELECT COUNT(*) FROM sweep_points" + indexed_by +
-                                     " WHERE " + sql.where);
+    auto count = connection->prepare("SELECT COUNT(*)" + from + " WHERE " + sql.where);
     bind_filter(*count, sweep_id, filter);
     count->step();
     result.total = count->column_uint64(0);
