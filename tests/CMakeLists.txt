@@ -19,7 +19,8 @@ target_link_libraries(floatarm_server_tests PRIVATE floatarm_codec GTest::gtest_
 target_include_directories(floatarm_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(floatarm_server_tests PRIVATE
   FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
-  FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  FLOATARM_OPENAPI_PATH="${PROJECT_SOURCE_DIR}/server/http/openapi.json")
 add_dependencies(floatarm_server_tests floatarm)
 gtest_discover_tests(floatarm_server_tests DISCOVERY_TIMEOUT 60)
 
