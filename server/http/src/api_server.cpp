@@ -84,6 +84,9 @@ void ApiServer::Impl::configure() {
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_payload_max_length(options.max_body_bytes);
   server.set_keep_alive_max_count(1000);
+  // An idle keep-alive connection holds a pool thread, and stop() waits for
+  // it: two seconds keeps a shutdown prompt and the pool free.
+  server.set_keep_alive_timeout(2);
 
   server.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
     // A configured token guards every mutation; reads, and the pure
@@ -94,9 +97,11 @@ void ApiServer::Impl::configure() {
       if (!header.starts_with(prefix) || !same_secret(header.substr(prefix.size()), options.token)) {
         response.status = 401;
         response.set_header("WWW-Authenticate", "Bearer");
-        response.set_content(error_body("a bearer token is required for this request (Authorization: Bearer <token>)",
-                                        "Authorization"),
-                             kJson);
+        // The body was not read: close, or its bytes would be taken for the next request.
+        response.set_header("Connection", "close");
+        response.set_content(
+            error_body("a bearer token is required for this request (Authorization: Bearer <token>)", ""),
+            kJson);
         return httplib::Server::HandlerResponse::Handled;
       }
     }
