@@ -46,10 +46,10 @@ let baseUrl = opt['base-url'] || null;
 let context = null;
 let tmp = null;
 
-function startServer() {
+function startServer(name = 'floatarm', extra = []) {
   return new Promise((resolvePromise, reject) => {
-    const db = join(tmp, 'floatarm.db');
-    const proc = spawn(opt.floatarm, ['serve', '--db', db, '--port', '0', '--web-root', webRoot], {
+    const db = join(tmp, `${name}.db`);
+    const proc = spawn(opt.floatarm, ['serve', '--db', db, '--port', '0', '--web-root', webRoot, ...extra], {
       stdio: ['ignore', 'pipe', 'pipe'],
     });
     let out = '';
@@ -90,14 +90,17 @@ before(async () => {
   });
 });
 
+async function stopServer(proc) {
+  if (!proc || proc.exitCode !== null) return;
+  const exited = new Promise((r) => proc.once('exit', r));
+  proc.kill('SIGTERM');
+  await Promise.race([exited, new Promise((r) => setTimeout(r, 10000))]);
+  if (proc.exitCode === null) proc.kill('SIGKILL');
+}
+
 after(async () => {
   if (context) await context.close();
-  if (server) {
-    const exited = new Promise((r) => server.once('exit', r));
-    server.kill('SIGTERM');
-    await Promise.race([exited, new Promise((r) => setTimeout(r, 10000))]);
-    if (server.exitCode === null) server.kill('SIGKILL');
-  }
+  await stopServer(server);
   if (tmp) rmSync(tmp, { recursive: true, force: true });
 });
 
@@ -105,9 +108,17 @@ after(async () => {
 // failed) and fails on any console error or page error. `allowed` are
 // patterns of console errors a test expects (the browser logs a failed
 // request, e.g. the 422 of a bad value, as a console error).
-async function withPage(name, hash, allowed, fn) {
+// Every API request the page made ("GET /api/v1/jobs/7"), checked against
+// the OpenAPI document at the end.
+const apiCalls = new Set();
+
+async function withPage(name, hash, allowed, fn, base = null) {
   const page = await context.newPage();
   const problems = [];
+  page.on('request', (r) => {
+    const u = new URL(r.url());
+    if (u.pathname.startsWith('/api/')) apiCalls.add(`${r.method()} ${u.pathname}`);
+  });
   page.on('console', (msg) => {
     if (msg.type() !== 'error') return;
     const text = msg.text();
@@ -116,7 +127,7 @@ async function withPage(name, hash, allowed, fn) {
   });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   try {
-    await page.goto(`${baseUrl}/${hash}`);
+    await page.goto(`${base || baseUrl}/${hash}`);
     await fn(page);
   } finally {
     await page.screenshot({ path: join(artifacts, `${name}.png`), fullPage: true }).catch(() => {});
@@ -300,5 +311,39 @@ describe('dashboard', () => {
       const st = await api('GET', `/studies/${created.body.id}`);
       assert.equal(st.body.state, 'cancelled');
     });
+  });
+
+  test('with a token configured, POSTs need it: the page says so, then sends it', async (t) => {
+    if (!opt.floatarm) return t.skip('needs --floatarm');
+    const guarded = await startServer('guarded', ['--token', 'web-test-token']);
+    try {
+      await withPage('token', '#/run', [/status of 401/], async (page) => {
+        await page.fill('input[name=movement_time_s]', '5');
+        await page.click('form.scenario-form button[type=submit]');
+        const box = page.locator('form.scenario-form .form-error');
+        await box.waitFor({ state: 'visible', timeout: 10000 });
+        assert.match(await box.textContent(), /401/);
+        await page.fill('#token-input', 'web-test-token');
+        await page.press('#token-input', 'Enter');
+        await page.click('form.scenario-form button[type=submit]');
+        await page.waitForSelector('.run-result[data-rendered]', { timeout: 60000 });
+      }, guarded.url);
+    } finally {
+      await stopServer(guarded.proc);
+    }
+  });
+
+  test('every request the page made is in the OpenAPI document', async () => {
+    const doc = await api('GET', '/openapi.json');
+    assert.equal(doc.status, 200);
+    const routes = Object.entries(doc.body.paths).map(([path, ops]) => ({
+      re: new RegExp(`^${path.replace(/\{[^}]+\}/g, '[^/]+')}$`),
+      methods: Object.keys(ops).map((m) => m.toUpperCase()),
+    }));
+    assert.ok(apiCalls.size > 10, [...apiCalls].join(', '));
+    for (const call of apiCalls) {
+      const [method, path] = call.split(' ');
+      assert.ok(routes.some((r) => r.re.test(path) && r.methods.includes(method)), `${call} is not in openapi.json`);
+    }
   });
 });
