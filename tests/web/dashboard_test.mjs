@@ -294,13 +294,26 @@ describe('dashboard', () => {
     });
   });
 
-  test('the queue lists work by state and cancels it', async () => {
-    // a study that would run for an hour: a global search with no tolerance
-    const created = await api('POST', '/studies', {
-      training: { base: {}, axes: { targets: { x_m: [-1, 0, 1], y_m: [1, 2], z_m: 0 } } },
-      coefficients: { a0: {}, a1: {} },
-      optimizer: { algorithm: 'DIRECT_L', maxeval: 100000, xtol_rel: 0, ftol_rel: 0 },
+  // a study that would run for an hour: a global search with no tolerance
+  const longStudy = {
+    training: { base: {}, axes: { targets: { x_m: [-1, 0, 1], y_m: [1, 2], z_m: 0 } } },
+    coefficients: { a0: {}, a1: {} },
+    optimizer: { algorithm: 'DIRECT_L', maxeval: 100000, xtol_rel: 0, ftol_rel: 0 },
+  };
+
+  test('a running study stops with its stop button, keeping the best so far', async () => {
+    const created = await api('POST', '/studies', longStudy);
+    assert.equal(created.status, 202, JSON.stringify(created.body));
+    await withPage('study-stop', `#/studies/${created.body.id}`, [], async (page) => {
+      await page.waitForFunction(() => Number((document.querySelector('[data-plot=convergence]') || {}).dataset?.evaluations || 0) >= 2, null, { timeout: 30000 });
+      await page.click('#study-detail button[name=stop]');
+      await page.waitForSelector('#study-detail .state-cancelled', { timeout: 30000 });
+      assert.ok(Number.isFinite(Number(await page.textContent('#coefficient-table tr[data-name=a0] td:nth-child(6)'))));
     });
+  });
+
+  test('the queue lists work by state and cancels it', async () => {
+    const created = await api('POST', '/studies', longStudy);
     assert.equal(created.status, 202, JSON.stringify(created.body));
     await withPage('queue', '#/queue', [], async (page) => {
       const row = page.locator(`.queue-section[data-kind=studies] tr[data-id="${created.body.id}"]`);
