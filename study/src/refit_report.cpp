@@ -33,7 +33,27 @@ struct GridRun {
   ObjectiveValue objective;
   double min_delta_e = kNaN;
   double max_delta_e = kNaN;
+  SequenceRegimes sequences;
+  std::vector<std::pair<double, SequenceRegimes>> by_mass_ratio;  // ascending
 };
+
+core::NegativeShift negative_shift_of(const SweepSpec& sweep);
+core::HeuristicCoefficients base_coefficients(const SweepSpec& sweep);
+
+// The sequence the base schedule gives one first movement, and its edge cases.
+void count_regime(SequenceRegimes& regimes, const core::HeuristicSequence& s) {
+  ++regimes.first_movements;
+  if (s.linear_fallback) ++regimes.linear_fallback;
+  if (s.t_u_clamped) ++regimes.t_u_clamped;
+  const std::vector<double>& t = s.times_percent;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] - t[i - 1] < 0.1) {
+      ++regimes.bunched;
+      break;
+    }
+  }
+  if (!t.empty() && t.front() < s.t_u_percent - 1e-9) ++regimes.before_start;
+}
 
 GridRun run_grid(SweepSpec sweep, const CoefficientValues& values, const ObjectiveSpec& objective,
                  const SweepOptions& options) {
@@ -50,13 +70,32 @@ GridRun run_grid(SweepSpec sweep, const CoefficientValues& values, const Objecti
   } catch (const std::exception&) {
     run.objective.value = kNaN;
   }
+  const bool heuristic = std::holds_alternative<core::HeuristicUpdates>(grid.spec().base.schedule) &&
+                         !grid.spec().axes.schedules;
+  const core::HeuristicCoefficients coefficients = base_coefficients(grid.spec());
+  const core::NegativeShift shift = negative_shift_of(grid.spec());
   for (const PointResult& p : result.points) {
     if (p.failed || p.result.movements.empty()) continue;
     const double d = p.result.movements.front().delta_e_percent;
     if (!std::isfinite(d)) continue;
     run.min_delta_e = std::isnan(run.min_delta_e) ? d : std::min(run.min_delta_e, d);
     run.max_delta_e = std::isnan(run.max_delta_e) ? d : std::max(run.max_delta_e, d);
+    if (heuristic) {
+      const double estimate = grid.spec().base.mass_ratio_estimate;
+      const double rm = estimate > 0.0 ? estimate : p.point.mass_ratio;
+      const core::HeuristicSequence seq = core::heuristic_sequence(rm, std::clamp(d, 0.0, 200.0), coefficients, shift);
+      count_regime(run.sequences, seq);
+      auto it = std::find_if(run.by_mass_ratio.begin(), run.by_mass_ratio.end(),
+                             [&p](const auto& e) { return e.first == p.point.mass_ratio; });
+      if (it == run.by_mass_ratio.end()) {
+        run.by_mass_ratio.push_back({p.point.mass_ratio, {}});
+        it = run.by_mass_ratio.end() - 1;
+      }
+      count_regime(it->second, seq);
+    }
   }
+  std::sort(run.by_mass_ratio.begin(), run.by_mass_ratio.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   return run;
 }
 
@@ -72,6 +111,12 @@ RefitGrid refit_grid(const SweepSpec& sweep, const StudySpec& spec, const StudyR
   grid.fitted_objective = fitted.objective;
   grid.min_delta_e_percent = paper.min_delta_e;
   grid.max_delta_e_percent = paper.max_delta_e;
+  grid.paper_sequences = paper.sequences;
+  grid.fitted_sequences = fitted.sequences;
+  for (std::size_t i = 0; i < paper.by_mass_ratio.size() && i < fitted.by_mass_ratio.size(); ++i) {
+    grid.sequences_by_mass_ratio.push_back(
+        {paper.by_mass_ratio[i].first, paper.by_mass_ratio[i].second, fitted.by_mass_ratio[i].second});
+  }
   return grid;
 }
 
@@ -286,6 +331,7 @@ struct MassRatioRow {
   const char* grid;
   const GroupAggregate* paper;
   const GroupAggregate* fitted;
+  const RefitGrid::PerMassRatio* sequences = nullptr;
 };
 
 std::vector<MassRatioRow> mass_ratio_rows(const RefitEvaluation& grids) {
@@ -295,7 +341,11 @@ std::vector<MassRatioRow> mass_ratio_rows(const RefitEvaluation& grids) {
     const AxisAggregate* f = mass_ratio_axis(g.fitted);
     if (p == nullptr || f == nullptr) return;
     for (std::size_t i = 0; i < p->values.size() && i < f->values.size(); ++i) {
-      rows.push_back({p->values[i].value, label, &p->values[i].aggregate, &f->values[i].aggregate});
+      const RefitGrid::PerMassRatio* seq = nullptr;
+      for (const RefitGrid::PerMassRatio& s : g.sequences_by_mass_ratio) {
+        if (s.mass_ratio == p->values[i].value) seq = &s;
+      }
+      rows.push_back({p->values[i].value, label, &p->values[i].aggregate, &f->values[i].aggregate, seq});
     }
   };
   add(grids.training, "training");
@@ -310,8 +360,8 @@ void mass_ratio_table(std::ostringstream& md, const std::vector<MassRatioRow>& r
   md << "## Per mass ratio\n\n"
      << "First-movement error in cm, paper → fitted.\n\n"
      << "| R_M | grid | mean, paper | mean, fitted | change | worst, paper | worst, fitted | NUM_u | EN_j (J) | "
-        "reached 1 cm |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+        "reached 1 cm | fitted sequences: c_f ≤ 0 / bunched |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const MassRatioRow& row : rows) {
     const GroupAggregate& p = *row.paper;
     const GroupAggregate& f = *row.fitted;
@@ -320,7 +370,12 @@ void mass_ratio_table(std::ostringstream& md, const std::vector<MassRatioRow>& r
        << cm(p.first_error_m.max, "%.1f") << " | " << cm(f.first_error_m.max, "%.1f") << " | "
        << fmt(p.mean_num_updates, "%.1f") << " → " << fmt(f.mean_num_updates, "%.1f") << " | "
        << fmt(p.mean_energy_J, "%.0f") << " → " << fmt(f.mean_energy_J, "%.0f") << " | " << p.reached << " → "
-       << f.reached << " of " << p.points << " |\n";
+       << f.reached << " of " << p.points << " | ";
+    if (row.sequences != nullptr) {
+      md << row.sequences->fitted.linear_fallback << " / " << row.sequences->fitted.bunched << " of "
+         << row.sequences->fitted.first_movements;
+    }
+    md << " |\n";
   }
   md << "\n";
 }
@@ -465,6 +520,30 @@ void formulas(std::ostringstream& md, const StudySpec& spec, const StudyResult& 
   md << "\n";
 }
 
+void regimes_row(std::ostringstream& md, const char* grid, const char* set, const SequenceRegimes& r) {
+  md << "| " << grid << " | " << set << " | " << r.first_movements << " | " << r.linear_fallback << " | " << r.bunched
+     << " | " << r.before_start << " | " << r.t_u_clamped << " |\n";
+}
+
+void regimes_table(std::ostringstream& md, const RefitEvaluation& grids) {
+  if (grids.training.paper_sequences.first_movements == 0) return;
+  md << "## The sequences the grids' first movements get\n\n"
+     << "Eqs 43–50 at each point's R_M and Δe, counted by the edge cases of docs/update-schedule.md: c_f ≤ 0 "
+        "(eq 47), where eq 46 gives way to evenly spaced updates S_u(k) = k every T_u / divisor; \"bunched\", "
+        "two instants less than 0.1 % of the movement apart (a small positive c_f saturates eq 46 near 2 T_u, "
+        "and eq 50 piles the rest onto T_last); the first update moved before T_u by eq 50's shift; T_u clamped "
+        "to T_last (eq 45).\n\n"
+     << "| grid | coefficients | first movements | c_f ≤ 0 | bunched | first update before T_u | T_u clamped |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  regimes_row(md, "training", "paper", grids.training.paper_sequences);
+  regimes_row(md, "training", "fitted", grids.training.fitted_sequences);
+  if (grids.validation) {
+    regimes_row(md, "validation", "paper", grids.validation->paper_sequences);
+    regimes_row(md, "validation", "fitted", grids.validation->fitted_sequences);
+  }
+  md << "\n";
+}
+
 // ---- the reading -------------------------------------------------------------
 
 void reading(std::ostringstream& md, const StudySpec& spec, const StudyResult& r, const RefitEvaluation& grids) {
@@ -551,9 +630,33 @@ void reading(std::ostringstream& md, const StudySpec& spec, const StudyResult& r
       md << "Worse by more than 1 % at R_M = " << worse_rm << ". ";
     }
     if (worse.empty()) {
-      md << "The worst first-movement error does not grow on either grid.";
+      md << "The worst first-movement error over each whole grid does not grow";
     } else {
-      md << "The worst first-movement error grows (" << worse << "): the mean trades the worst point for the average.";
+      md << "The worst first-movement error over a grid grows (" << worse << ")";
+    }
+    std::string worse_max, energy;
+    for (const MassRatioRow& row : rows) {
+      const double pm = row.paper->first_error_m.max, fm = row.fitted->first_error_m.max;
+      if (fm > 1.1 * pm && fm - pm > 0.005) {
+        worse_max += (worse_max.empty() ? "" : ", ") + fmt(row.mass_ratio, "%g") + " (" + row.grid + ", " +
+                     cm(pm, "%.1f") + " → " + cm(fm, "%.1f") + " cm)";
+      }
+      const double pe = row.paper->mean_energy_J, fe = row.fitted->mean_energy_J;
+      if (fe > 2.0 * pe) {
+        energy += (energy.empty() ? "" : ", ") + fmt(row.mass_ratio, "%g") + " (" + row.grid + ", " +
+                  fmt(pe, "%.0f") + " → " + fmt(fe, "%.0f") + " J)";
+      }
+    }
+    if (worse_max.empty()) {
+      md << ", nor does any mass ratio's worst by more than 10 %.";
+    } else {
+      md << ", but per mass ratio it does at R_M = " << worse_max
+         << ": the mean objective trades those points for the average.";
+    }
+    if (!energy.empty()) {
+      md << " The mean EN_j more than doubles at R_M = " << energy
+         << "; a mean that moves this much comes from a few runs whose servo movements spend far more energy, "
+            "so read EN_j per point (`--output-json` of `floatarm sweep`) before trusting the fit there.";
     }
     md << "\n";
   }
@@ -603,6 +706,32 @@ void reading(std::ostringstream& md, const StudySpec& spec, const StudyResult& r
     }
     md << "\n";
 
+    const SequenceRegimes& pr = t.paper_sequences;
+    const SequenceRegimes& fr = t.fitted_sequences;
+    const bool left_eq46 = fr.first_movements > 0 && fr.linear_fallback > pr.linear_fallback &&
+                           4 * fr.linear_fallback >= fr.first_movements;
+    if (fr.first_movements > 0 && (fr.linear_fallback != pr.linear_fallback || fr.bunched != pr.bunched)) {
+      point() << "**Regime.** On the training grid the fitted coefficients give c_f ≤ 0 (eq 46 replaced by "
+                 "evenly spaced updates) for "
+              << fr.linear_fallback << " of " << fr.first_movements << " first movements (the paper's: "
+              << pr.linear_fallback << "), and bunched instants for " << fr.bunched << " (the paper's: " << pr.bunched
+              << ").";
+      if (left_eq46) {
+        md << " So the fit does not so much tune eq 46 as leave it: for the light bases the sequence becomes a "
+              "fixed-spacing one (every T_u / "
+           << fmt(fitted.divisor, "%g")
+           << " from an earlier start), like the fixed schedules that do best in this build's Fig. 13. ";
+      } else {
+        md << " ";
+      }
+      if (fr.bunched > pr.bunched) {
+        md << "Where c_f is small but positive, eq 46 saturates and eq 50 piles updates within 0.1 % of each other "
+              "near T_last: updates that cost IK solves (NUM_u) and gain nothing, and a sign that c0 sits at an edge "
+              "of what eq 47 was meant for.";
+      }
+      md << "\n";
+    }
+
     std::vector<double> ratios;
     for (const MassRatioRow& row : mass_ratio_rows(grids)) ratios.push_back(row.mass_ratio);
     ratios = sorted_unique(ratios);
@@ -621,10 +750,15 @@ void reading(std::ostringstream& md, const StudySpec& spec, const StudyResult& r
       const double rise_p = core::update_start_percent(ratios.back(), paper) - core::update_start_percent(ratios.front(), paper);
       const double rise_f = core::update_start_percent(ratios.back(), fitted) - core::update_start_percent(ratios.front(), fitted);
       if (hi < 0.0) {
-        md << "Updating starts earlier at every mass ratio. That is physically sensible and matches this build's "
-              "Fig. 13 (docs/paper-reproduction.md), where the first-movement error falls as updating starts "
-              "earlier: each update re-solves the IK from the base's actual pose, so an earlier start corrects the "
-              "base's drift before it has grown, and more of the movement is corrected. ";
+        md << "Updating starts earlier at every mass ratio. That part is physically sensible and matches this "
+              "build's Fig. 13 (docs/paper-reproduction.md), where the first-movement error falls as updating "
+              "starts earlier: each update re-solves the IK from the base's actual pose, so an earlier start "
+              "corrects the base's drift before it has grown. ";
+        const double de_min = std::isfinite(t.min_delta_e_percent) ? t.min_delta_e_percent : 0.0;
+        if (core::distance_factor(de_min, fitted) < 1.0 && core::distance_factor(de_min, paper) > 1.0) {
+          md << "The fitted k_T (eq 44) is below 1 at every Δe of the grid, so eq 45 moves every start earlier "
+                "still, where the paper's k_T > 1 delayed the short movements. ";
+        }
       } else if (lo > 0.0) {
         md << "Updating starts later at every mass ratio, against the trend of this build's Fig. 13 "
               "(docs/paper-reproduction.md), where earlier starts gave lower errors; the gain then comes from the "
@@ -671,6 +805,7 @@ std::string refit_report_markdown(const StudySpec& spec, const StudyResult& resu
   results_table(md, grids);
   mass_ratio_table(md, mass_ratio_rows(grids));
   formulas(md, spec, result, grids);
+  regimes_table(md, grids);
   history(md, result, evaluations);
   reading(md, spec, result, grids);
   return md.str();

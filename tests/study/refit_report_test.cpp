@@ -64,7 +64,7 @@ struct TinyRun {
 };
 
 TEST(RefitReport, TheGridsAreServedByTheStudysCacheAndAgreeWithItsReports) {
-  const TinyRun run;
+  TinyRun run;
   ASSERT_TRUE(run.result.paper_training && run.result.fitted_training && run.result.paper_validation &&
               run.result.fitted_validation);
   EXPECT_EQ(run.cache.misses(), run.misses_after_study);  // nothing simulated twice
@@ -77,10 +77,19 @@ TEST(RefitReport, TheGridsAreServedByTheStudysCacheAndAgreeWithItsReports) {
   EXPECT_EQ(run.grids.validation->fitted_objective.value, run.result.fitted_validation->value.value);
   EXPECT_EQ(run.grids.training.paper.overall.points, 2u);
   EXPECT_LE(run.grids.training.min_delta_e_percent, run.grids.training.max_delta_e_percent);
+  // Every first movement's sequence is counted, once per set of coefficients and per mass ratio.
+  EXPECT_EQ(run.grids.training.paper_sequences.first_movements, 2u);
+  EXPECT_EQ(run.grids.training.fitted_sequences.first_movements, 2u);
+  ASSERT_EQ(run.grids.training.sequences_by_mass_ratio.size(), 1u);
+  EXPECT_EQ(run.grids.training.sequences_by_mass_ratio[0].mass_ratio, 3.0);
+  EXPECT_EQ(run.grids.training.sequences_by_mass_ratio[0].fitted.first_movements, 2u);
+  // The paper's coefficients at R_M = 3 stay inside eq 46 (c_f > 0, nothing bunched).
+  EXPECT_EQ(run.grids.training.paper_sequences.linear_fallback, 0u);
+  EXPECT_EQ(run.grids.training.paper_sequences.bunched, 0u);
 }
 
 TEST(RefitReport, TheMarkdownHasEverySectionBothGridsAndBothCoefficientSets) {
-  const TinyRun run;
+  TinyRun run;
   const std::string md =
       refit_report_markdown(run.spec, run.result, run.store.load(), run.grids, provenance());
 
@@ -95,7 +104,8 @@ TEST(RefitReport, TheMarkdownHasEverySectionBothGridsAndBothCoefficientSets) {
 
   // Sections, in order.
   const char* sections[] = {"## The study", "## Coefficients", "## Paper against refit", "## Per mass ratio",
-                            "## Figs. 14–16: the formulas, paper and fitted", "## The optimiser's history",
+                            "## Figs. 14–16: the formulas, paper and fitted",
+                            "## The sequences the grids' first movements get", "## The optimiser's history",
                             "## Reading"};
   std::size_t at = 0;
   for (const char* section : sections) {

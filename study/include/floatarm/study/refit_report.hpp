@@ -23,6 +23,17 @@
 
 namespace floatarm::study {
 
+// How the heuristic's sequence (eqs 43–50) behaves for the grid's first
+// movements (each point's R_M and Δe) under one set of coefficients: the edge
+// cases of docs/update-schedule.md a fit can drift into.
+struct SequenceRegimes {
+  std::uint64_t first_movements = 0;  // points whose first movement started
+  std::uint64_t linear_fallback = 0;  // c_f <= 0 (eq 47): S_u(k) = k, evenly spaced updates
+  std::uint64_t t_u_clamped = 0;      // eq 45 gave T_u > T_last
+  std::uint64_t bunched = 0;          // two instants less than 0.1 % of the movement apart
+  std::uint64_t before_start = 0;     // the first instant is earlier than T_u (eq 50 shifted it back)
+};
+
 // One grid (training or validation) under both sets of coefficients.
 struct RefitGrid {
   std::uint64_t points = 0;
@@ -32,6 +43,14 @@ struct RefitGrid {
   ObjectiveValue fitted_objective;
   double min_delta_e_percent = 0.0;  // Δe of the first movements on this grid
   double max_delta_e_percent = 0.0;
+  SequenceRegimes paper_sequences;
+  SequenceRegimes fitted_sequences;
+  struct PerMassRatio {
+    double mass_ratio = 0.0;
+    SequenceRegimes paper;
+    SequenceRegimes fitted;
+  };
+  std::vector<PerMassRatio> sequences_by_mass_ratio;  // ascending R_M
 };
 
 struct RefitEvaluation {
