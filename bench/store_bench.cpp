@@ -33,8 +33,8 @@ class BenchFolder {
  public:
   BenchFolder() {
     const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = std::filesystem::temp_directory_path() /
-            ("floatarm-store-bench-" + std::to_string(stamp));
+    path_ =
+        std::filesystem::temp_directory_path() / ("floatarm-store-bench-" + std::to_string(stamp));
     std::filesystem::create_directories(path_);
   }
   ~BenchFolder() {
@@ -217,8 +217,7 @@ void BM_PointsQuery_Queued_Schedule(benchmark::State& state) {
   run_query(state, filter(State::Queued, {}, {}, {}, 20), 0);
 }
 void BM_PointsQuery_AllFilters(benchmark::State& state) {
-  run_query(state,
-            filter(State::Succeeded, mass_ratio_of(2), target_x_of(5), target_y_of(6), 3),
+  run_query(state, filter(State::Succeeded, mass_ratio_of(2), target_x_of(5), target_y_of(6), 3),
             0);
 }
 void BM_PointsQuery_NoMatch(benchmark::State& state) {

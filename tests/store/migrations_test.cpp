@@ -19,11 +19,12 @@ TEST(StoreMigrations, FreshFileGetsTheLatestVersionAndItsPragmas) {
   EXPECT_GE(store.schema_version(), 1);
   EXPECT_EQ(testing::query_int(path, "PRAGMA user_version"), store.schema_version());
   EXPECT_EQ(store.path(), path);
-  EXPECT_EQ(testing::query_int(
-                path, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                      "('jobs', 'job_trajectories', 'sweeps', 'sweep_points', 'studies', "
-                      "'study_evaluations')"),
-            6);
+  EXPECT_EQ(
+      testing::query_int(path,
+                         "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                         "('jobs', 'job_trajectories', 'sweeps', 'sweep_points', 'studies', "
+                         "'study_evaluations')"),
+      6);
   // WAL is a property of the file, so a fresh connection sees it.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
@@ -93,8 +94,8 @@ TEST(StoreMigrations, AReadOnlyFolderIsAnErrorNamingTheFile) {
   TempFolder folder;
   const auto locked = folder.path() / "locked";
   std::filesystem::create_directories(locked);
-  std::filesystem::permissions(locked, std::filesystem::perms::owner_read |
-                                           std::filesystem::perms::owner_exec);
+  std::filesystem::permissions(
+      locked, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   const std::string path = (locked / "store.db").string();
   EXPECT_THROW(
       {

@@ -35,8 +35,10 @@ class StorePointQueries : public ::testing::Test {
     std::vector<PointOutcome> outcomes;
     for (std::uint64_t i = 0; i < 200; ++i) {
       ASSERT_TRUE(store_->claim_point(sweep_, "w"));
-      if (i % 7 == 0) outcomes.push_back(testing::failed_outcome(i));
-      else if (i % 3 != 2) outcomes.push_back(testing::succeeded_outcome(i, 0.01));
+      if (i % 7 == 0)
+        outcomes.push_back(testing::failed_outcome(i));
+      else if (i % 3 != 2)
+        outcomes.push_back(testing::succeeded_outcome(i, 0.01));
     }
     store_->finish_points(sweep_, "w", outcomes);
     all_ = store_->points(sweep_, PointFilter{}, Page{1000, 0}).items;
@@ -110,6 +112,36 @@ TEST_F(StorePointQueries, RowsCarryTheirPointAndTarget) {
     EXPECT_EQ(page.items[i].point.target_y_m, points_[i].target_y_m);
     EXPECT_EQ(page.items[i].point.target_z_m, points_[i].target_z_m);
   }
+}
+
+TEST(StorePointQueriesOneMassRatio, AFilterMatchingEveryPointGivesTheStateAlone) {
+  TempFolder folder;
+  Store store(folder.file("one-ratio.db"));
+  auto points = grid_points(50);
+  for (auto& point : points) point.mass_ratio = 3.0;
+  const auto sweep = store.insert_sweep("{}", points);
+  std::vector<PointOutcome> outcomes;
+  for (std::uint64_t i = 0; i < 30; ++i) {
+    ASSERT_TRUE(store.claim_point(sweep, "w"));
+    outcomes.push_back(i % 4 == 0 ? testing::failed_outcome(i)
+                                  : testing::succeeded_outcome(i, 0.1));
+  }
+  store.finish_points(sweep, "w", outcomes);
+  PointFilter state_only;
+  state_only.state = State::Succeeded;
+  PointFilter with_ratio = state_only;
+  with_ratio.mass_ratio = 3.0;
+  const auto expected = store.points(sweep, state_only, Page{10, 5});
+  const auto got = store.points(sweep, with_ratio, Page{10, 5});
+  EXPECT_EQ(got.total, 22u);
+  EXPECT_EQ(got.total, expected.total);
+  ASSERT_EQ(got.items.size(), expected.items.size());
+  for (std::size_t i = 0; i < got.items.size(); ++i)
+    EXPECT_EQ(got.items[i].index, expected.items[i].index);
+  with_ratio.mass_ratio = 4.0;
+  const auto none = store.points(sweep, with_ratio, Page{10, 0});
+  EXPECT_EQ(none.total, 0u);
+  EXPECT_TRUE(none.items.empty());
 }
 
 }  // namespace

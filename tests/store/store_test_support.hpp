@@ -21,9 +21,9 @@ class TempFolder {
   TempFolder() {
     static std::atomic<int> counter{0};
     const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ = std::filesystem::temp_directory_path() /
-            ("floatarm-store-test-" + std::to_string(stamp) + "-" +
-             std::to_string(counter.fetch_add(1)));
+    path_ =
+        std::filesystem::temp_directory_path() / ("floatarm-store-test-" + std::to_string(stamp) +
+                                                  "-" + std::to_string(counter.fetch_add(1)));
     std::filesystem::create_directories(path_);
   }
   ~TempFolder() {
@@ -70,12 +70,10 @@ inline void exec_sql(const std::string& db_path, const std::string& sql) {
 }
 
 // Point rows of a sweep in a state, counted directly.
-inline std::uint64_t count_points(const std::string& db_path, std::int64_t sweep_id,
-                                  State state) {
-  return static_cast<std::uint64_t>(
-      query_int(db_path, "SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " +
-                             std::to_string(sweep_id) + " AND state = '" +
-                             std::string(to_string(state)) + "'"));
+inline std::uint64_t count_points(const std::string& db_path, std::int64_t sweep_id, State state) {
+  return static_cast<std::uint64_t>(query_int(
+      db_path, "SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " + std::to_string(sweep_id) +
+                   " AND state = '" + std::string(to_string(state)) + "'"));
 }
 
 // A sweep's counters equal COUNT(*) by state.
@@ -84,22 +82,20 @@ inline ::testing::AssertionResult counters_match_rows(Store& store, std::int64_t
   if (!sweep) return ::testing::AssertionFailure() << "no sweep " << sweep_id;
   const PointCounts& c = sweep->counts;
   const std::string& db = store.path();
-  const std::uint64_t rows[] = {count_points(db, sweep_id, State::Queued),
-                                count_points(db, sweep_id, State::Running),
-                                count_points(db, sweep_id, State::Succeeded),
-                                count_points(db, sweep_id, State::Failed),
-                                count_points(db, sweep_id, State::Cancelled)};
+  const std::uint64_t rows[] = {
+      count_points(db, sweep_id, State::Queued), count_points(db, sweep_id, State::Running),
+      count_points(db, sweep_id, State::Succeeded), count_points(db, sweep_id, State::Failed),
+      count_points(db, sweep_id, State::Cancelled)};
   const std::uint64_t counters[] = {c.queued, c.running, c.succeeded, c.failed, c.cancelled};
   for (int i = 0; i < 5; ++i) {
     if (rows[i] != counters[i]) {
-      return ::testing::AssertionFailure()
-             << to_string(static_cast<State>(i)) << ": counter " << counters[i] << ", rows "
-             << rows[i];
+      return ::testing::AssertionFailure() << to_string(static_cast<State>(i)) << ": counter "
+                                           << counters[i] << ", rows " << rows[i];
     }
   }
   if (c.total() != sweep->total_points) {
-    return ::testing::AssertionFailure() << "counters sum to " << c.total() << ", total_points "
-                                         << sweep->total_points;
+    return ::testing::AssertionFailure()
+           << "counters sum to " << c.total() << ", total_points " << sweep->total_points;
   }
   return ::testing::AssertionSuccess();
 }

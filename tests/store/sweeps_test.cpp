@@ -92,10 +92,10 @@ TEST(StoreSweeps, EightThreadsClaimEveryPointExactlyOnce) {
   EXPECT_EQ(sweep->state, State::Succeeded);
   EXPECT_GT(sweep->finished_ms, 0);
   EXPECT_TRUE(counters_match_rows(store, id));
-  EXPECT_EQ(testing::query_int(store.path(),
-                               "SELECT MAX(attempts) FROM sweep_points WHERE sweep_id = " +
-                                   std::to_string(id)),
-            1);
+  EXPECT_EQ(
+      testing::query_int(store.path(), "SELECT MAX(attempts) FROM sweep_points WHERE sweep_id = " +
+                                           std::to_string(id)),
+      1);
 }
 
 TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {

@@ -190,8 +190,8 @@ int user_version(sqlite::Connection& connection) {
 [[noreturn]] void refuse_newer(const sqlite::Connection& connection, int version) {
   throw std::runtime_error("the database has schema version " + std::to_string(version) +
                            " but this floatarm knows versions up to " +
-                           std::to_string(latest_schema_version()) +
-                           "; use a newer floatarm (" + connection.path() + ")");
+                           std::to_string(latest_schema_version()) + "; use a newer floatarm (" +
+                           connection.path() + ")");
 }
 
 }  // namespace

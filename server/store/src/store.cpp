@@ -16,8 +16,8 @@ void create_parent_folder(const std::string& path) {
   std::error_code error;
   std::filesystem::create_directories(parent, error);
   if (error) {
-    throw std::runtime_error("cannot create the folder of the database: " + error.message() +
-                             " (" + path + ")");
+    throw std::runtime_error("cannot create the folder of the database: " + error.message() + " (" +
+                             path + ")");
   }
 }
 
@@ -45,11 +45,21 @@ std::int64_t sql_offset(const Page& page) { return clamp_to_int64(page.offset); 
 
 void CountDelta::add(State state, std::int64_t n) {
   switch (state) {
-    case State::Queued: queued += n; break;
-    case State::Running: running += n; break;
-    case State::Succeeded: succeeded += n; break;
-    case State::Failed: failed += n; break;
-    case State::Cancelled: cancelled += n; break;
+    case State::Queued:
+      queued += n;
+      break;
+    case State::Running:
+      running += n;
+      break;
+    case State::Succeeded:
+      succeeded += n;
+      break;
+    case State::Failed:
+      failed += n;
+      break;
+    case State::Cancelled:
+      cancelled += n;
+      break;
   }
 }
 

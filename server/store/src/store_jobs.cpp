@@ -59,8 +59,8 @@ bool Store::finish_job(std::int64_t id, const std::string& worker, const JobOutc
   }
   const TimeMs now = now_ms();
   if (cancel_requested) {
-    auto cancel = connection->prepare(
-        "UPDATE jobs SET state = 'cancelled', finished_ms = ?2 WHERE id = ?1");
+    auto cancel =
+        connection->prepare("UPDATE jobs SET state = 'cancelled', finished_ms = ?2 WHERE id = ?1");
     cancel->bind(1, id).bind(2, now).run();
   } else {
     auto finish = connection->prepare(
@@ -86,7 +86,8 @@ bool Store::finish_job(std::int64_t id, const std::string& worker, const JobOutc
 
 std::optional<JobRow> Store::job(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  auto query = connection->prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?1");
+  auto query =
+      connection->prepare(std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?1");
   query->bind(1, id);
   if (!query->step()) return std::nullopt;
   return read_job(*query);

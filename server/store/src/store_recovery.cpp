@@ -24,8 +24,8 @@ Moved recover_table(sqlite::Connection& connection, const std::string& table, in
     cancel->bind(1, now).run();
   }
   {
-    auto abandon = connection.prepare("UPDATE " + table + " SET state = 'failed', error = " +
-                                      kAbandonedErrorSql +
+    auto abandon = connection.prepare("UPDATE " + table +
+                                      " SET state = 'failed', error = " + kAbandonedErrorSql +
                                       ", error_field = '', finished_ms = ?1 "
                                       "WHERE state = 'running' AND attempts >= ?2");
     abandon->bind(1, now).bind(2, max_attempts).run();

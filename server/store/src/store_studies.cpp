@@ -141,15 +141,14 @@ void Store::discard_evaluations_from(std::int64_t study_id, std::uint64_t index)
   }
   {
     // Indices are 0..n-1 without gaps, so the count left is min(n, index).
-    auto update = connection->prepare(
-        "UPDATE studies SET evaluations = MIN(evaluations, ?2) WHERE id = ?1");
+    auto update =
+        connection->prepare("UPDATE studies SET evaluations = MIN(evaluations, ?2) WHERE id = ?1");
     update->bind(1, study_id).bind(2, index).run();
   }
   transaction.commit();
 }
 
-bool Store::finish_study(std::int64_t id, const std::string& worker,
-                         const StudyOutcome& outcome) {
+bool Store::finish_study(std::int64_t id, const std::string& worker, const StudyOutcome& outcome) {
   if (!is_final(outcome.state)) {
     throw std::logic_error("finish_study: the outcome must be succeeded, failed or cancelled");
   }

@@ -18,9 +18,8 @@ constexpr double kTargetToleranceM = 1e-9;
 // sweep, ?2 and ?3 the page) and the index that answers it. The index is
 // chosen here rather than by the planner, which has no statistics. The filter
 // indices hold every filter column and point_index but not the state (see
-// migrations.cpp), so a state filter combined with others reads the
-// candidates' rows: when the sweep's counters say that state holds at most a
-// tenth of the points, the state index likely gives the fewer candidates.
+// migrations.cpp), so they answer a filter without a state from the index
+// alone; a state on top is tested on each candidate's row.
 struct FilterSql {
   std::string index;
   std::string where;
@@ -28,30 +27,34 @@ struct FilterSql {
 
 std::uint64_t count_in_state(const PointCounts& counts, State state) {
   switch (state) {
-    case State::Queued: return counts.queued;
-    case State::Running: return counts.running;
-    case State::Succeeded: return counts.succeeded;
-    case State::Failed: return counts.failed;
-    case State::Cancelled: return counts.cancelled;
+    case State::Queued:
+      return counts.queued;
+    case State::Running:
+      return counts.running;
+    case State::Succeeded:
+      return counts.succeeded;
+    case State::Failed:
+      return counts.failed;
+    case State::Cancelled:
+      return counts.cancelled;
   }
   return 0;
 }
 
-FilterSql filter_sql(const PointFilter& filter, const PointCounts& counts) {
+FilterSql filter_sql(const PointFilter& filter, bool use_state_index) {
   FilterSql sql;
-  if (filter.state && count_in_state(counts, *filter.state) * 10 <= counts.total()) {
+  if (filter.state && use_state_index)
     sql.index = "sweep_points_by_state";
-  } else if (filter.target_x_m) {
+  else if (filter.target_x_m)
     sql.index = "sweep_points_by_target";
-  } else if (filter.mass_ratio) {
+  else if (filter.mass_ratio)
     sql.index = "sweep_points_by_mass_ratio";
-  } else if (filter.target_y_m) {
+  else if (filter.target_y_m)
     sql.index = "sweep_points_by_target_y";
-  } else if (filter.schedule_index) {
+  else if (filter.schedule_index)
     sql.index = "sweep_points_by_schedule";
-  } else if (filter.state) {
+  else if (filter.state)
     sql.index = "sweep_points_by_state";
-  }
   sql.where = "sweep_id = ?1";
   if (filter.state) sql.where += " AND state = ?4";
   if (filter.mass_ratio) sql.where += " AND mass_ratio BETWEEN ?5 AND ?6";
@@ -59,6 +62,10 @@ FilterSql filter_sql(const PointFilter& filter, const PointCounts& counts) {
   if (filter.target_y_m) sql.where += " AND target_y_m BETWEEN ?9 AND ?10";
   if (filter.schedule_index) sql.where += " AND schedule_index = ?11";
   return sql;
+}
+
+std::string from_clause(const FilterSql& sql) {
+  return sql.index.empty() ? " FROM sweep_points" : " FROM sweep_points INDEXED BY " + sql.index;
 }
 
 void bind_filter(sqlite::Statement& statement, std::int64_t sweep_id, const PointFilter& filter) {
@@ -81,6 +88,58 @@ void bind_filter(sqlite::Statement& statement, std::int64_t sweep_id, const Poin
 
 bool filters_beyond_state(const PointFilter& filter) {
   return filter.mass_ratio || filter.target_x_m || filter.target_y_m || filter.schedule_index;
+}
+
+std::uint64_t count_matching(sqlite::Connection& connection, std::int64_t sweep_id,
+                             const PointFilter& filter, const FilterSql& sql) {
+  auto count = connection.prepare("SELECT COUNT(*)" + from_clause(sql) + " WHERE " + sql.where);
+  bind_filter(*count, sweep_id, filter);
+  count->step();
+  return count->column_uint64(0);
+}
+
+// The page in index order, its indices from the index alone (every index
+// holds point_index); only the page's rows are read from the table.
+std::vector<PointRow> page_in_index_order(sqlite::Connection& connection, std::int64_t sweep_id,
+                                          const PointFilter& filter, const FilterSql& sql,
+                                          const Page& page) {
+  auto query = connection.prepare(
+      std::string("SELECT ") + kPointColumns +
+      " FROM sweep_points WHERE sweep_id = ?1 AND point_index IN (SELECT point_index" +
+      from_clause(sql) + " WHERE " + sql.where +
+      " ORDER BY point_index LIMIT ?2 OFFSET ?3) ORDER BY point_index");
+  bind_filter(*query, sweep_id, filter);
+  query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
+  std::vector<PointRow> rows;
+  while (query->step()) rows.push_back(read_point(*query));
+  return rows;
+}
+
+// A state with other filters: testing the state reads each candidate's row,
+// so they are read once and give the total and the page together.
+PageOf<PointRow> page_of_candidates(sqlite::Connection& connection, std::int64_t sweep_id,
+                                    const PointFilter& filter, const FilterSql& sql,
+                                    const Page& page) {
+  std::vector<std::uint64_t> matching;
+  {
+    auto query =
+        connection.prepare("SELECT point_index" + from_clause(sql) + " WHERE " + sql.where);
+    bind_filter(*query, sweep_id, filter);
+    while (query->step()) matching.push_back(query->column_uint64(0));
+  }
+  std::sort(matching.begin(), matching.end());
+  PageOf<PointRow> result;
+  result.total = matching.size();
+  const std::uint64_t first = std::min<std::uint64_t>(page.offset, matching.size());
+  const std::uint64_t last = first + std::min<std::uint64_t>(page.limit, matching.size() - first);
+  auto query = connection.prepare(std::string("SELECT ") + kPointColumns +
+                                  " FROM sweep_points WHERE sweep_id = ?1 AND point_index = ?2");
+  for (std::uint64_t i = first; i < last; ++i) {
+    query->bind(1, sweep_id).bind(2, matching[i]);
+    if (query->step()) result.items.push_back(read_point(*query));
+    query->reset();
+  }
+  return result;
 }
 
 std::optional<SweepRow> read_sweep_by_id(sqlite::Connection& connection, std::int64_t id) {
@@ -126,54 +185,39 @@ PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter,
   PageOf<PointRow> result;
   const auto sweep = read_sweep_by_id(*connection, sweep_id);
   if (!sweep) return result;
-  const FilterSql sql = filter_sql(filter, sweep->counts);
-  const std::string from =
-      sql.index.empty() ? " FROM sweep_points" : " FROM sweep_points INDEXED BY " + sql.index;
 
+  PointFilter effective = filter;
+  bool use_state_index = false;
   if (filter.state && filters_beyond_state(filter)) {
-    // Testing the state reads each candidate's row, so read them once: the
-    // matching indices give the total and the page together.
-    std::vector<std::uint64_t> matching;
-    {
-      auto query = connection->prepare("SELECT point_index" + from + " WHERE " + sql.where);
-      bind_filter(*query, sweep_id, filter);
-      while (query->step()) matching.push_back(query->column_uint64(0));
+    // Count the other filters' candidates from their index alone, then test
+    // the state on the smaller set: those candidates or the state's points
+    // (known from the counters). Candidates = every point: the other filters
+    // do not narrow and the state alone answers from its index.
+    PointFilter others = filter;
+    others.state.reset();
+    const std::uint64_t candidates =
+        count_matching(*connection, sweep_id, others, filter_sql(others, false));
+    if (candidates == 0) return result;
+    if (candidates == sweep->counts.total()) {
+      effective = PointFilter{};
+      effective.state = filter.state;
+    } else {
+      use_state_index = count_in_state(sweep->counts, *filter.state) < candidates;
     }
-    std::sort(matching.begin(), matching.end());
-    result.total = matching.size();
-    const std::uint64_t first = std::min<std::uint64_t>(page.offset, matching.size());
-    const std::uint64_t last = first + std::min<std::uint64_t>(page.limit, matching.size() - first);
-    auto query = connection->prepare(std::string("SELECT ") + kPointColumns +
-                                     " FROM sweep_points WHERE sweep_id = ?1 AND point_index = ?2");
-    for (std::uint64_t i = first; i < last; ++i) {
-      query->bind(1, sweep_id).bind(2, matching[i]);
-      if (query->step()) result.items.push_back(read_point(*query));
-      query->reset();
-    }
-    snapshot.commit();
-    return result;
   }
+  const FilterSql sql = filter_sql(effective, use_state_index);
 
-  {
-    // The page's indices come from the index alone (every filter index holds
-    // point_index); only the page's rows are then read from the table.
-    auto query = connection->prepare(
-        std::string("SELECT ") + kPointColumns +
-        " FROM sweep_points WHERE sweep_id = ?1 AND point_index IN (SELECT point_index" + from +
-        " WHERE " + sql.where + " ORDER BY point_index LIMIT ?2 OFFSET ?3) ORDER BY point_index");
-    bind_filter(*query, sweep_id, filter);
-    query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
-    while (query->step()) result.items.push_back(read_point(*query));
-  }
-  if (!filters_beyond_state(filter)) {
-    // The sweep's counters answer in O(1).
-    result.total = filter.state ? count_in_state(sweep->counts, *filter.state)
-                                : sweep->counts.total();
+  if (effective.state && filters_beyond_state(effective)) {
+    result = page_of_candidates(*connection, sweep_id, effective, sql, page);
   } else {
-    auto count = connection->prepare("SELECT COUNT(*)" + from + " WHERE " + sql.where);
-    bind_filter(*count, sweep_id, filter);
-    count->step();
-    result.total = count->column_uint64(0);
+    result.items = page_in_index_order(*connection, sweep_id, effective, sql, page);
+    if (!filters_beyond_state(effective)) {
+      // The sweep's counters answer in O(1).
+      result.total =
+          effective.state ? count_in_state(sweep->counts, *effective.state) : sweep->counts.total();
+    } else {
+      result.total = count_matching(*connection, sweep_id, effective, sql);
+    }
   }
   snapshot.commit();
   return result;
