@@ -146,7 +146,7 @@ export function select(name, options, value, fieldPath) {
   return s;
 }
 
-// Poller: calls fn every `ms` until stop(); one call at a time; stops by itself
+// Poller: calls fn every `ms` (a number or a function giving it) until stop(); one call at a time; stops by itself
 // when fn returns false. A thrown error is reported once and polling goes on.
 export function poller(fn, ms, onError) {
   let timer = null;
@@ -159,7 +159,7 @@ export function poller(fn, ms, onError) {
     } catch (e) {
       if (onError) onError(e);
     }
-    if (!stopped && again) timer = setTimeout(tick, ms);
+    if (!stopped && again) timer = setTimeout(tick, typeof ms === 'function' ? ms() : ms);
   }
   tick();
   return {

@@ -220,7 +220,7 @@ export function createStudiesView(root) {
       c.resultBox),
     h('div', { class: 'card' },
       h('h3', {}, 'The heuristic with the paper\'s and the fitted coefficients (Figs. 14–16)'),
-      h('div', { class: 'row' }, h('span', { class: 'muted small' }, 'Fig. 16 at'), field('R_M', rm16, '–'), field('Δe', de16, '%'), redraw),
+      h('div', { class: 'row fig16-controls' }, h('span', { class: 'muted small' }, 'Fig. 16 at'), field('R_M', rm16, '–'), field('Δe', de16, '%'), redraw),
       c.figBox));
     c.poll = poller(() => tick(c), 1000, (e) => {
       put(c.info, h('div', { class: 'form-error' }, `Study ${id}: ${e.message}`));

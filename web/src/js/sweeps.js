@@ -278,13 +278,15 @@ export function createSweepsView(root) {
     const maps = heatmaps(items, f.labels);
     put(f.maps, ...(maps.length ? maps : [h('p', { class: 'muted' }, 'No point matches the filters.')]));
     f.maps.dataset.points = String(items.length);
+    // a big sweep is fetched less often
+    f.interval = sw.total_points > 5000 ? 5000 : sw.total_points > 1000 ? 2500 : 1000;
     return !FINISHED.has(sw.state);
   }
 
   function restartDetail(id, keepFrame = false) {
     if (detailPoll) detailPoll.stop();
     if (!keepFrame) frame = null;
-    detailPoll = poller(() => showSweep(id), 1000, (e) => {
+    detailPoll = poller(() => showSweep(id), () => (frame && frame.interval) || 1000, (e) => {
       put(detail, h('div', { class: 'card form-error' }, `Sweep ${id}: ${e.message}`));
       if (detailPoll) detailPoll.stop();
     });
