@@ -218,6 +218,15 @@ describe('dashboard', () => {
       const msg = page.locator('label.field:has(input[name=mass_ratios]) .field-error');
       await msg.waitFor({ timeout: 10000 });
       assert.equal((await msg.textContent()).trim(), sweepError.body.error);
+      // the same error from a pasted document goes to the form's general box
+      await page.fill('input[name=mass_ratios]', '3');
+      await page.click('form.sweep-form .document-box summary');
+      await page.fill('form.sweep-form textarea[name=document]', JSON.stringify({ axes: { mass_ratios: [3, -1] } }));
+      await page.click('form.sweep-form button[type=submit]');
+      const box = page.locator('form.sweep-form .form-error');
+      await box.waitFor({ state: 'visible', timeout: 10000 });
+      assert.match(await box.textContent(), new RegExp(sweepError.body.error.replace(/[[\]().*+?^$|]/g, '\\$&')));
+      assert.equal(await page.locator('form.sweep-form .field-error').count(), 0);
     });
     await withPage('study-error', '#/studies', [/status of 422/], async (page) => {
       for (const c of ['k0', 'c0']) await page.uncheck(`input[name="fit.${c}"]`);

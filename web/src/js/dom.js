@@ -79,12 +79,14 @@ function isPrefixPath(prefix, path) {
   return path === prefix || path.startsWith(`${prefix}.`) || path.startsWith(`${prefix}[`);
 }
 
-export function showError(form, err) {
+// general: always in the general box (the error is about a pasted document,
+// not the form's fields).
+export function showError(form, err, { general = false } = {}) {
   clearErrors(form);
   const field = err.field;
   let best = null;
   let bestLen = -1;
-  if (field) {
+  if (field && !general) {
     for (const el of form.querySelectorAll('[data-field]')) {
       if (el.closest('[hidden]')) continue;
       for (const p of el.dataset.field.split(/\s+/)) {
@@ -106,7 +108,7 @@ export function showError(form, err) {
   }
   const box = form.querySelector('.form-error');
   const hint = err.status === 401 ? ' Enter the server\'s token at the top right.' : '';
-  const text = (field ? `${field}: ` : '') + err.message + (err.status ? ` (HTTP ${err.status})` : '') + hint;
+  const text = (field && !err.message.startsWith(field) ? `${field}: ` : '') + err.message + (err.status ? ` (HTTP ${err.status})` : '') + hint;
   if (box) {
     box.textContent = text;
     box.hidden = false;
@@ -166,6 +168,26 @@ export function poller(fn, ms, onError) {
     stop() {
       stopped = true;
       clearTimeout(timer);
+    },
+  };
+}
+
+// "…or paste a document": a JSON document (as the CLI reads it) that, when
+// not empty, is sent instead of what the form's fields build.
+export function documentBox(summary, placeholder) {
+  const text = h('textarea', { name: 'document', rows: 8, spellcheck: 'false', placeholder, class: 'document' });
+  const el = h('details', { class: 'advanced document-box' }, h('summary', {}, summary), text);
+  return {
+    el,
+    // undefined when empty; throws {message} when it is not JSON
+    read() {
+      const v = text.value.trim();
+      if (!v) return undefined;
+      try {
+        return JSON.parse(v);
+      } catch (e) {
+        throw Object.assign(new Error(`the document is not JSON: ${e.message}`), { field: null });
+      }
     },
   };
 }

@@ -22,7 +22,11 @@ function route() {
   if (!views[name]) views[name] = factories[name](document.getElementById(`view-${name}`));
   if (active && active !== name) views[active].leave();
   for (const n of Object.keys(factories)) document.getElementById(`view-${n}`).hidden = n !== name;
-  for (const a of document.querySelectorAll('nav.tabs a')) a.classList.toggle('active', a.dataset.tab === name);
+  for (const a of document.querySelectorAll('nav.tabs a')) {
+    a.classList.toggle('active', a.dataset.tab === name);
+    if (a.dataset.tab === name) a.setAttribute('aria-current', 'page');
+    else a.removeAttribute('aria-current');
+  }
   active = name;
   views[name].enter(params);
 }

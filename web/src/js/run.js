@@ -201,7 +201,7 @@ export function createRunView(root) {
         h('dt', {}, 'termination'), h('dd', { 'data-metric': 'termination' }, s.termination),
         h('dt', {}, 'final error'), h('dd', { 'data-metric': 'final_error' }, `${fmt(s.final_error_m * 100)} cm`),
         h('dt', {}, 'error after each movement'), h('dd', { 'data-metric': 'errors_cm' },
-          job.result ? `${errorsText(job.result.errors_cm)} cm` : '–'),
+          job.result && (job.result.errors_cm || []).length ? `${errorsText(job.result.errors_cm)} cm` : '–'),
         h('dt', {}, 'servos'), h('dd', {}, s.servos),
         h('dt', {}, 'updates NUM_u'), h('dd', {}, s.num_updates),
         h('dt', {}, 'energy EN_j'), h('dd', {}, `${fmt(s.energy_J)} J`),

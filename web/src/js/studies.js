@@ -4,7 +4,7 @@
 // through POST /heuristics, and a stop button.
 import { get, post, query } from './api.js';
 import {
-  h, put, fmt, fmtTime, field, numberInput, select, num, parseList, clearErrors, showError, stateBadge,
+  h, put, documentBox, fmt, fmtTime, field, numberInput, select, num, parseList, clearErrors, showError, stateBadge,
   FINISHED, poller,
 } from './dom.js';
 import { PAPER_COEFFICIENTS, COEFFICIENT_NAMES, DEFAULT_BOUNDS } from './schedule.js';
@@ -76,6 +76,7 @@ function buildForm(onSubmit) {
   const xtol = numberInput('optimizer.xtol_rel', 1e-4, 'optimizer.xtol_rel');
   const seed = numberInput('optimizer.seed', 1, 'optimizer.seed');
 
+  const doc = documentBox('…or paste a study document (docs/sweep-format.md, "Study")', '{"training": {...}, "coefficients": {...}, "optimizer": {...}}');
   const form = h('form', { class: 'card study-form', novalidate: true, autocomplete: 'off' },
     h('fieldset', {}, h('legend', {}, 'Grids'),
       training.el,
@@ -89,6 +90,7 @@ function buildForm(onSubmit) {
     h('fieldset', {}, h('legend', {}, 'Optimiser (NLopt)'),
       h('div', { class: 'row' }, field('algorithm', algo), field('max evaluations', maxeval, 'count'),
         field('max time', maxtime, 's, 0 = none'), field('xtol_rel', xtol, '–'), field('seed', seed, '–'))),
+    doc.el,
     h('div', { class: 'form-error', role: 'alert', hidden: true }),
     h('div', { class: 'actions' }, h('button', { type: 'submit', class: 'primary' }, 'Start study'),
       h('span', { class: 'muted small' }, 'Defaults: the project\'s default study (docs/study.md).')));
@@ -97,6 +99,17 @@ function buildForm(onSubmit) {
   form.addEventListener('submit', (ev) => {
     ev.preventDefault();
     clearErrors(form);
+    let pasted;
+    try {
+      pasted = doc.read();
+    } catch (e) {
+      showError(form, e);
+      return;
+    }
+    if (pasted !== undefined) {
+      onSubmit(form, pasted, true);
+      return;
+    }
     const base = { movement_time_s: num(movementTime), servoing: { max_servos: num(maxServos) } };
     const coefficients = [];
     for (const c of COEFFICIENT_NAMES) {
@@ -149,12 +162,12 @@ async function heuristicCurves(coefficients, rm16, de16) {
 export function createStudiesView(root) {
   const listBox = h('div', { class: 'card' }, h('h2', {}, 'Studies'));
   const detail = h('div', { class: 'study-detail' });
-  const form = buildForm(async (f, spec) => {
+  const form = buildForm(async (f, spec, pasted = false) => {
     try {
       const r = await post('/studies', spec);
       location.hash = `#/studies/${r.id}`;
     } catch (e) {
-      showError(f, e);
+      showError(f, e, { general: pasted });
     }
   });
   const formDetails = h('details', { class: 'new-study' }, h('summary', {}, 'New study…'), form);

@@ -4,7 +4,7 @@
 // it (61:30:17:12:1), coloured by the final error; filters; CSV download.
 import { get, post, query, csvUrl } from './api.js';
 import {
-  h, put, fmt, fmtTime, field, numberInput, select, num, parseList, clearErrors, showError, stateBadge,
+  h, put, documentBox, fmt, fmtTime, field, numberInput, select, num, parseList, clearErrors, showError, stateBadge,
   FINISHED, poller,
 } from './dom.js';
 import { errorColour, textColourFor, ERROR_SCALE_CM, viridis } from './colour.js';
@@ -40,6 +40,7 @@ function buildForm(onSubmit) {
     ], 'heuristic', 'axes.schedules base.schedule'),
     eoc: select('base.eoc.mode', [['paper_rule', 'paper rule'], ['always', 'always'], ['off', 'off']], 'paper_rule', 'base.eoc.mode base.eoc'),
   };
+  const doc = documentBox('…or paste a sweep document (docs/sweep-format.md)', '{"base": {...}, "axes": {"mass_ratios": [3, 25], ...}}');
   const form = h('form', { class: 'card sweep-form', novalidate: true, autocomplete: 'off' },
     h('h3', {}, 'New sweep'),
     h('div', { class: 'row' },
@@ -51,12 +52,24 @@ function buildForm(onSubmit) {
       field('max servos', i.maxServos, 'count'),
       field('schedules', i.schedule),
       field('EOC', i.eoc)),
+    doc.el,
     h('div', { class: 'form-error', role: 'alert', hidden: true }),
     h('div', { class: 'actions' }, h('button', { type: 'submit', class: 'primary' }, 'Start sweep'),
       h('span', { class: 'muted small' }, 'The paper\'s Tables I and II: R_M 25 and 3 over the 5 × 5 grid.')));
   form.addEventListener('submit', (ev) => {
     ev.preventDefault();
     clearErrors(form);
+    let pasted;
+    try {
+      pasted = doc.read();
+    } catch (e) {
+      showError(form, e);
+      return;
+    }
+    if (pasted !== undefined) {
+      onSubmit(form, pasted, true);
+      return;
+    }
     const axes = {};
     const mr = parseList(i.massRatios.value);
     if (mr) axes.mass_ratios = mr;
@@ -140,12 +153,12 @@ function cell(p) {
 export function createSweepsView(root) {
   const listBox = h('div', { class: 'card' }, h('h2', {}, 'Sweeps'));
   const detail = h('div', { class: 'sweep-detail' });
-  const form = buildForm(async (f, spec) => {
+  const form = buildForm(async (f, spec, pasted = false) => {
     try {
       const r = await post('/sweeps', spec);
       location.hash = `#/sweeps/${r.id}`;
     } catch (e) {
-      showError(f, e);
+      showError(f, e, { general: pasted });
     }
   });
   root.append(h('div', { class: 'two-col' }, h('div', {}, form, listBox), detail));
