@@ -427,7 +427,7 @@ export function createStudiesView(root) {
       if (!id) {
         stop();
         formDetails.open = true;
-        detail.append(h('div', { class: 'card muted' }, 'Choose a study from the list, or start one.'));
+        put(detail, h('div', { class: 'card muted' }, 'Choose a study from the list, or start one.'));
       }
     },
     leave() {

@@ -164,7 +164,7 @@ export function createSweepsView(root) {
   root.append(h('div', { class: 'two-col' }, h('div', {}, form, listBox), detail));
   let listPoll = null;
   let detailPoll = null;
-  let currentId = null;
+  let currentId; // undefined: nothing shown yet
   const filters = { state: '', mass_ratio: '', schedule: '' };
 
   async function refreshList() {
@@ -326,7 +326,7 @@ export function createSweepsView(root) {
       if (listPoll) listPoll.stop();
       listPoll = null;
       if (detailPoll) detailPoll.stop();
-      currentId = null;
+      currentId = undefined;
     },
   };
 }
