@@ -56,7 +56,7 @@ bool same_secret(const std::string& given, const std::string& expected) {
 
 std::string default_error_message(int status) {
   switch (status) {
-    case 400: return "bad request";
+    case 400: return "bad request: the HTTP request could not be read (a POST needs a Content-Length, even 0)";
     case 404: return "no such resource";
     case 405: return "method not allowed";
     case 413: return "the request body is too large";

@@ -29,7 +29,8 @@ auto decode_body(std::string_view body, Decode&& decode, KindOf&& kind_of) {
   try {
     return decode(document);
   } catch (const core::SpecError& e) {
-    throw ServiceError(kind_of(e), e.what(), e.field());
+    // An error about the document itself (not an object) has no field path.
+    throw ServiceError(kind_of(e), e.field().empty() ? "the body " + e.message() : e.what(), e.field());
   }
 }
 
