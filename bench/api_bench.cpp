@@ -37,7 +37,7 @@ using apitest::ServerOptions;
 using apitest::ServerProcess;
 using apitest::TempDir;
 
-constexpr int kClients = 32;
+constexpr int kClients = 32;  // the figure; a 1-client run gives the uncontended latency
 constexpr double kTargetP99Ms = 10.0;
 int jobs_per_client = 25;
 
@@ -75,21 +75,23 @@ std::map<std::string, Totals>& totals() {
   return t;
 }
 
-void submit_jobs(benchmark::State& state, bool keep_alive) {
+void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
   Server& s = server();
   std::vector<double> all;
   long long refused = 0;
   double wall = 0;
   for (auto _ : state) {
-    std::vector<std::vector<double>> latencies(kClients);
-    std::vector<long long> failures(kClients, 0);
+    const auto n_clients = static_cast<std::size_t>(clients_count);
+    std::vector<std::vector<double>> latencies(n_clients);
+    std::vector<long long> failures(n_clients, 0);
     std::vector<std::thread> clients;
     std::atomic<int> ready{0};
     std::atomic<bool> go{false};
-    for (int c = 0; c < kClients; ++c) {
+    for (int c = 0; c < clients_count; ++c) {
       clients.emplace_back([&, c] {
         httplib::Client client(s.process.host(), s.process.port());
         client.set_keep_alive(keep_alive);
+        client.set_tcp_nodelay(true);  // as curl and browsers do: no Nagle wait on the body
         client.set_connection_timeout(5, 0);
         client.set_read_timeout(30, 0);
         ready.fetch_add(1);
@@ -106,7 +108,7 @@ void submit_jobs(benchmark::State& state, bool keep_alive) {
         }
       });
     }
-    while (ready.load() < kClients) std::this_thread::yield();
+    while (ready.load() < clients_count) std::this_thread::yield();
     const auto start = Clock::now();
     go.store(true);
     for (std::thread& t : clients) t.join();
@@ -126,7 +128,8 @@ void submit_jobs(benchmark::State& state, bool keep_alive) {
   state.counters["p99_ms"] = benchmark::Counter(percentile(all, 0.99));
   state.counters["max_ms"] = benchmark::Counter(percentile(all, 1.0));
   state.counters["refused"] = benchmark::Counter(static_cast<double>(refused));
-  Totals& t = totals()[keep_alive ? "keep-alive" : "connection per request"];
+  Totals& t = totals()[std::to_string(clients_count) + (clients_count == 1 ? " client, " : " clients, ") +
+                       (keep_alive ? "keep-alive" : "connection per request")];
   t.latencies_ms.insert(t.latencies_ms.end(), all.begin(), all.end());
   t.wall_s += wall;
   t.submitted += static_cast<long long>(all.size());
@@ -134,12 +137,12 @@ void submit_jobs(benchmark::State& state, bool keep_alive) {
 }
 
 void print_summary(std::FILE* out) {
-  std::fprintf(out, "\nSummary (%d clients, %d jobs each per iteration, 2 workers)\n", kClients,
-               jobs_per_client);
+  std::fprintf(out, "\nSummary (%d jobs per client per iteration, 2 workers; target for %d clients)\n",
+               jobs_per_client, kClients);
   for (const auto& [name, t] : totals()) {
     const double p99 = percentile(t.latencies_ms, 0.99);
     std::fprintf(out,
-                 "  %-24s %7lld submitted %4lld refused  %8.0f /s  median %6.2f ms  p99 %6.2f ms"
+                 "  %-36s %6lld submitted %4lld refused  %8.0f /s  median %6.2f ms  p99 %6.2f ms"
                  "  max %7.2f ms  target p99 < %.0f ms: %s\n",
                  name.c_str(), t.submitted, t.refused, static_cast<double>(t.submitted) / t.wall_s,
                  percentile(t.latencies_ms, 0.5), p99, percentile(t.latencies_ms, 1.0),
@@ -167,15 +170,15 @@ int main(int argc, char** argv) {
   std::FILE* summary = floatarm::bench::summary_stream(count, args.data());
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
-  benchmark::RegisterBenchmark("BM_SubmitJobs32Clients_ConnectionPerRequest",
-                               floatarm::bench::submit_jobs, false)
-      ->UseManualTime()
-      ->Unit(benchmark::kMillisecond)
-      ->Iterations(4);
-  benchmark::RegisterBenchmark("BM_SubmitJobs32Clients_KeepAlive", floatarm::bench::submit_jobs, true)
-      ->UseManualTime()
-      ->Unit(benchmark::kMillisecond)
-      ->Iterations(4);
+  const auto add = [](const char* name, int clients, bool keep_alive) {
+    benchmark::RegisterBenchmark(name, floatarm::bench::submit_jobs, clients, keep_alive)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(4);
+  };
+  add("BM_SubmitJobs1Client_KeepAlive", 1, true);
+  add("BM_SubmitJobs32Clients_ConnectionPerRequest", floatarm::bench::kClients, false);
+  add("BM_SubmitJobs32Clients_KeepAlive", floatarm::bench::kClients, true);
   benchmark::RunSpecifiedBenchmarks(reporter.get());
   floatarm::bench::print_summary(summary);
   benchmark::Shutdown();

@@ -75,7 +75,7 @@ TEST_F(Concurrency, SixteenClientsSubmitAndPoll) {
     EXPECT_TRUE(o.problem.empty()) << o.problem;
     EXPECT_EQ(o.state, "succeeded") << "job " << o.id;
     EXPECT_TRUE(ids.insert(o.id).second) << "id " << o.id << " given twice";
-    results[o.scenario].insert(o.final_error.dump());
+    if (o.state == "succeeded") results[o.scenario].insert(o.final_error.dump());
   }
   EXPECT_EQ(ids.size(), outcomes.size());
   // Deterministic: one result per scenario, whichever worker ran it.

@@ -115,6 +115,7 @@ class Api {
     client_->set_read_timeout(60, 0);
     client_->set_write_timeout(30, 0);
     client_->set_keep_alive(true);
+    client_->set_tcp_nodelay(true);  // as curl and browsers do
   }
 
   void set_token(std::string token) { token_ = std::move(token); }
