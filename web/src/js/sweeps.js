@@ -88,11 +88,11 @@ function buildForm(onSubmit) {
   return form;
 }
 
-function heatmapLegend() {
+function heatmapLegend(what = 'final error') {
   const stops = [];
   for (let k = 0; k <= 10; k++) stops.push(`${viridis(1 - k / 10)} ${k * 10}%`);
   return h('div', { class: 'heat-legend' },
-    h('span', {}, `final error: ${ERROR_SCALE_CM.min} cm`),
+    h('span', {}, `${what}: ${ERROR_SCALE_CM.min} cm`),
     h('span', { class: 'heat-bar', style: `background:linear-gradient(to right, ${stops.join(',')})` }),
     h('span', {}, `${ERROR_SCALE_CM.max} cm (log)`),
     h('span', { class: 'cell-key failed' }, 'failed'),
@@ -101,7 +101,7 @@ function heatmapLegend() {
 
 // One table per (mass ratio, schedule): rows y descending (as the paper draws
 // the plane), columns x ascending.
-function heatmaps(points, scheduleLabels) {
+function heatmaps(points, scheduleLabels, colourBy) {
   const groups = new Map();
   for (const p of points) {
     const key = `${p.mass_ratio}|${p.schedule_index}`;
@@ -125,13 +125,15 @@ function heatmaps(points, scheduleLabels) {
       h('tbody', {}, ...ys.map((y) => h('tr', {}, h('th', {}, fmt(y, 4)), ...xs.map((x) => {
         const ps = cells.get(`${x}|${y}`) || [];
         if (ps.length === 0) return h('td', { class: 'cell empty' });
-        return h('td', { class: 'cell-multi' }, ...ps.map((p) => cell(p)));
+        return h('td', { class: 'cell-multi' }, ...ps.map((p) => cell(p, colourBy)));
       })))));
     return table;
   });
 }
 
-function cell(p) {
+// colourBy: 'final' (the final error) or 'first' (ACC_e after the first
+// movement; where it stopped early, the distance where it stopped).
+function cell(p, colourBy = 'final') {
   const r = p.result;
   const tgt = `target (${fmt(p.target_m[0] * 100, 4)}, ${fmt(p.target_m[1] * 100, 4)}) cm, point ${p.index}`;
   if (p.state === 'failed' || p.error) {
@@ -140,11 +142,13 @@ function cell(p) {
   }
   if (!r) return h('div', { class: `cell pending`, title: `${tgt}\n${p.state}`, 'data-state': p.state }, p.state === 'running' ? '…' : '');
   const finalCm = r.final_error_m === null ? null : r.final_error_m * 100;
+  const firstCm = r.errors_cm && r.errors_cm.length && r.errors_cm[0] !== null ? r.errors_cm[0] : finalCm;
+  const colourCm = colourBy === 'first' ? firstCm : finalCm;
   const text = errorsText(r.errors_cm);
   const mark = r.termination && r.termination !== 'reached' ? h('span', { class: 'term', title: r.termination }, r.termination === 'unreachable' ? 'unreach.' : r.termination.replace('_', ' ')) : null;
   return h('div', {
     class: 'cell done',
-    style: `background:${errorColour(finalCm)};color:${textColourFor(finalCm)}`,
+    style: `background:${errorColour(colourCm)};color:${textColourFor(colourCm)}`,
     title: `${tgt}\nerrors after each movement: ${(r.errors_cm || []).map((e) => fmt(e)).join(' : ')} cm\nfinal ${fmt(finalCm)} cm, ${r.termination}, ${r.servos} servos, NUM_u ${r.num_updates}, EN_j ${fmt(r.energy_J)} J`,
     'data-state': p.state,
   }, h('span', { class: 'errs' }, text || '–'), mark);
@@ -236,6 +240,12 @@ export function createSweepsView(root) {
     f.stateSel = select('state', [['', 'every state'], ...STATES.map((s) => [s, s])], filters.state);
     f.mrSel = select('mass_ratio', [['', 'every R_M']], '');
     f.schedSel = labels.length > 1 ? select('schedule', [['', 'every schedule'], ...labels.map((l, k) => [String(k), l])], filters.schedule) : null;
+    f.colourSel = select('colour_by', [['final', 'colour: final error'], ['first', 'colour: error after the first movement']], 'final');
+    f.legend = h('div', {}, heatmapLegend());
+    f.colourSel.addEventListener('change', () => {
+      put(f.legend, heatmapLegend(f.colourSel.value === 'first' ? 'first-movement error' : 'final error'));
+      if (f.items) put(f.maps, ...heatmaps(f.items, f.labels, f.colourSel.value));
+    });
     f.csv = h('a', { class: 'button csv', download: `sweep-${id}.csv` }, '⬇ CSV');
     const setCsv = () => f.csv.setAttribute('href', csvUrl(`/sweeps/${id}/results`, { state: filters.state, mass_ratio: filters.mass_ratio, schedule: filters.schedule }));
     setCsv();
@@ -254,9 +264,9 @@ export function createSweepsView(root) {
     f.maps = h('div', { class: 'heatmaps' });
     f.card = h('div', { class: 'card', id: 'sweep-detail', 'data-id': id },
       f.head, f.progress, f.agg,
-      h('div', { class: 'filters' }, h('span', { class: 'muted' }, 'filter:'), f.stateSel, f.mrSel, f.schedSel, f.csv),
-      f.note, heatmapLegend(),
-      h('p', { class: 'muted small' }, 'Each cell: the error after each movement in cm (first:servo 1:…), as in the paper\'s Tables I and II; colour: the final error. Hover a cell for details.'),
+      h('div', { class: 'filters' }, h('span', { class: 'muted' }, 'filter:'), f.stateSel, f.mrSel, f.schedSel, f.colourSel, f.csv),
+      f.note, f.legend,
+      h('p', { class: 'muted small' }, 'Each cell: the error after each movement in cm (first:servo 1:…), as in the paper\'s Tables I and II. Hover a cell for details.'),
       f.maps);
     put(detail, f.card);
     return f;
@@ -288,7 +298,8 @@ export function createSweepsView(root) {
         h('dd', {}, `${fmt(overall.final_error_m.mean * 100)} / ${fmt(overall.final_error_m.max * 100)} cm`)] : null,
       h('dt', {}, 'mean NUM_u, EN_j'), h('dd', {}, `${fmt(overall.mean_num_updates)}, ${fmt(overall.mean_energy_J)} J`)) : '');
     put(f.note, items.length < total ? h('p', { class: 'muted small' }, `showing ${items.length} of ${total} points`) : '');
-    const maps = heatmaps(items, f.labels);
+    f.items = items;
+    const maps = heatmaps(items, f.labels, f.colourSel.value);
     put(f.maps, ...(maps.length ? maps : [h('p', { class: 'muted' }, 'No point matches the filters.')]));
     f.maps.dataset.points = String(items.length);
     // a big sweep is fetched less often
