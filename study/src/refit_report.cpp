@@ -590,6 +590,18 @@ void reading(std::ostringstream& md, const StudySpec& spec, const StudyResult& r
       }
       md << ".";
     }
+    std::string uneven;
+    for (const MassRatioRow& row : mass_ratio_rows(grids)) {
+      if (std::string(row.grid) == "validation" &&
+          row.fitted->first_error_m.mean > row.paper->first_error_m.mean * 1.01) {
+        uneven += (uneven.empty() ? "" : ", ") + fmt(row.mass_ratio, "%g") + " (" +
+                  change(row.paper->first_error_m.mean, row.fitted->first_error_m.mean) + ")";
+      }
+    }
+    if (!uneven.empty() && gain_v > 0.0) {
+      md << " Not uniformly, though: on validation the mean first-movement error gets worse at R_M = " << uneven
+         << ".";
+    }
     md << "\n";
   }
 
