@@ -121,6 +121,25 @@ TEST_F(ServiceTest, AStudyStoppedByAShutdownResumesFromItsRecordedEvaluations) {
   for (std::size_t i = 0; i < evaluations.size(); ++i) EXPECT_EQ(evaluations[i]["index"], i);
 }
 
+TEST_F(ServiceTest, StudiesLeaveOneWorkerForJobsAndPoints) {
+  ServiceLimits limits;
+  limits.workers = 2;
+  Service service(store, limits);
+  service.start();
+  const std::int64_t first = service.submit_study(small_study(200)).id;
+  const std::int64_t second = service.submit_study(small_study(200)).id;
+  ASSERT_TRUE(eventually([&] { return state_of(service.study(first)) == "running"; }));
+  const Submitted job = service.submit_job(R"({"movement_time_s": 4, "target_m": [0, 1.5]})");
+  ASSERT_TRUE(eventually([&] {
+    EXPECT_LE(service.studies(store::State::Running, {})["total"].get<int>(), 1);
+    return state_of(service.job(job.id)) == "succeeded";
+  }));
+  EXPECT_EQ(state_of(service.study(second)), "queued");
+  service.cancel_study(first);
+  service.cancel_study(second);
+  ASSERT_TRUE(eventually([&] { return state_of(service.study(first)) == "cancelled"; }));
+}
+
 TEST_F(ServiceTest, SubmissionsAreRefusedWithTheFieldAndTheRightKind) {
   ServiceLimits limits;
   limits.queue_limit = 10;

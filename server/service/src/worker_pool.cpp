@@ -85,7 +85,7 @@ std::vector<WorkerPool::QueueKey> WorkerPool::queues_in_rotation() {
   for (const std::int64_t id : store_.sweeps_with_queued_points()) queues.emplace_back(1, id);
   {
     std::lock_guard lock(studies_mutex_);
-    if (running_studies_.size() < max_running_studies(workers())) queues.emplace_back(2, 0);
+    if (study_slots_taken_ < max_running_studies(workers())) queues.emplace_back(2, 0);
   }
   // Start after the queue served last, wrapping around.
   std::lock_guard lock(rotation_mutex_);
@@ -130,6 +130,21 @@ bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
     run_point(id, *point, worker);
     return true;
   }
+  // A slot is taken before the claim, so two idle workers cannot both start
+  // a study and leave none for jobs and points; it is given back however
+  // the claim or the study ends.
+  {
+    std::lock_guard lock(studies_mutex_);
+    if (study_slots_taken_ >= max_running_studies(workers())) return false;
+    ++study_slots_taken_;
+  }
+  struct SlotReturn {
+    WorkerPool& pool;
+    ~SlotReturn() {
+      std::lock_guard lock(pool.studies_mutex_);
+      --pool.study_slots_taken_;
+    }
+  } slot_return{*this};
   const std::optional<store::StudyRow> study = store_.claim_study(worker);
   if (!study) return false;
   served();

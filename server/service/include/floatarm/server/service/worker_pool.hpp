@@ -70,6 +70,7 @@ class WorkerPool {
 
   std::mutex studies_mutex_;
   std::map<std::int64_t, std::shared_ptr<study::CancellationToken>> running_studies_;
+  unsigned study_slots_taken_ = 0;  // studies claimed or being claimed
 };
 
 }  // namespace floatarm::server::service
