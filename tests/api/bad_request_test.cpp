@@ -114,11 +114,21 @@ TEST_F(BadRequests, HugeGridsAre413OnAxesWithoutRunningAnything) {
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   expect(reply, 413, std::string("axes"), "16 million points");
   EXPECT_LT(seconds, 5.0);
-  // A study whose training grid is too large, too.
+  // A sweep beyond its own max_points.
+  Json own_limit;
+  own_limit["max_points"] = 4;
+  own_limit["axes"]["mass_ratios"] = {1, 2, 3, 4, 5};
+  expect(http.post("/api/v1/sweeps", own_limit), 413, std::string("axes"), "5 points, max_points 4");
+  // A study whose training or validation grid is too large.
   Json study;
   study["training"] = over_server;
-  const Reply s = http.post("/api/v1/studies", study);
-  EXPECT_TRUE(s.status == 413 || s.status == 422) << s.describe();
+  expect(http.post("/api/v1/studies", study), 413, std::string("training.axes"),
+         "a study's 1681-point training grid");
+  Json study2;
+  study2["training"]["axes"]["targets"] = Json::array({Json::array({1, 1})});
+  study2["validation"] = over_server;
+  expect(http.post("/api/v1/studies", study2), 413, std::string("validation.axes"),
+         "a study's 1681-point validation grid");
   // Within the limit it is accepted.
   Json fits;
   fits["axes"]["targets"] = {{"x_m", {1}}, {"y_m", {1, 2}}};
@@ -157,9 +167,15 @@ TEST_F(BadRequests, OversizedBodiesAre413) {
   EXPECT_EQ(ok.status, 202) << ok.describe();
 }
 
-TEST_F(BadRequests, TokenGuardsMutationsOnly) {
+class TokenGuard : public BadRequests, public ::testing::WithParamInterface<bool> {};
+
+// Each refusal on one keep-alive connection, with and without TCP_NODELAY (a
+// 401 sent before the body was read must not leave the body to be parsed as
+// the next request).
+TEST_P(TokenGuard, MutationsOnly) {
   start_server(ServerOptions::with({"--token", "s3cret-token"}));
   Api http = api();
+  http.set_tcp_nodelay(GetParam());
   const std::string job = R"({"movement_time_s": 5, "servoing": {"max_servos": 0}})";
   expect(http.post("/api/v1/jobs", job), 401, std::nullopt, "no token");
   expect(http.post_with_headers("/api/v1/jobs", job, {{"Authorization", "Bearer wrong"}}), 401,
@@ -189,6 +205,11 @@ TEST_F(BadRequests, TokenGuardsMutationsOnly) {
   auto [done, final] = wait_for_state(http, url_of("jobs", ok.json()["id"]), 60s);
   EXPECT_TRUE(final && done["state"] == "succeeded") << done.dump();
 }
+
+INSTANTIATE_TEST_SUITE_P(Nagle, TokenGuard, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return info.param ? std::string("NoDelay") : std::string("Nagle");
+                         });
 
 TEST_F(BadRequests, TokenFromTheEnvironment) {
   ServerOptions options;

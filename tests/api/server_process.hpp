@@ -119,6 +119,9 @@ class Api {
   }
 
   void set_token(std::string token) { token_ = std::move(token); }
+  // Off: headers and body leave in separate segments (Nagle), as with
+  // httplib's default client; the server must still read the body.
+  void set_tcp_nodelay(bool on) { client_->set_tcp_nodelay(on); }
 
   Reply get(const std::string& path) { return wrap(client_->Get(path.c_str(), headers())); }
 
