@@ -3,8 +3,11 @@
 // temporary database, 2 workers), and 32 concurrent clients each POSTing
 // scenario jobs to /api/v1/jobs. Each POST is timed from the call to the 202
 // (the job is a row before the 202 goes out, so this includes the SQLite
-// commit). Counters: submissions per second over the batch's wall time, and
-// the latency median, p99 and max in ms. Target: p99 under 10 ms.
+// commit). Counters: submissions per second over the batch's wall time, the
+// latency median, p99 and max in ms of the accepted ones, and the number not
+// accepted (the summary says why: a status, or httplib's error such as
+// "Read" when the connection closed without an answer). Target: p99 under
+// 10 ms.
 //
 // Two client styles: a new connection per request (httplib's default) and
 // keep-alive connections. The submitted jobs run on the server's workers
@@ -70,6 +73,10 @@ struct Totals {
   long long submitted = 0;
   long long refused = 0;
 };
+std::map<std::string, long long>& failure_kinds() {
+  static std::map<std::string, long long> kinds;
+  return kinds;
+}
 std::map<std::string, Totals>& totals() {
   static std::map<std::string, Totals> t;
   return t;
@@ -83,7 +90,7 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
   for (auto _ : state) {
     const auto n_clients = static_cast<std::size_t>(clients_count);
     std::vector<std::vector<double>> latencies(n_clients);
-    std::vector<long long> failures(n_clients, 0);
+    std::vector<std::map<std::string, long long>> failures(n_clients);
     std::vector<std::thread> clients;
     std::atomic<int> ready{0};
     std::atomic<bool> go{false};
@@ -102,8 +109,9 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
           const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
           if (r && r->status == 202) {
             latencies[static_cast<std::size_t>(c)].push_back(ms);
-          } else {
-            ++failures[static_cast<std::size_t>(c)];
+          } else {  // by status, or by httplib's error when there was no response
+            ++failures[static_cast<std::size_t>(c)][r ? std::to_string(r->status)
+                                                       : httplib::to_string(r.error())];
           }
         }
       });
@@ -116,7 +124,12 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
     state.SetIterationTime(seconds);
     wall += seconds;
     for (const auto& l : latencies) all.insert(all.end(), l.begin(), l.end());
-    for (long long f : failures) refused += f;
+    for (const auto& f : failures) {
+      for (const auto& [why, count] : f) {
+        refused += count;
+        failure_kinds()[why] += count;
+      }
+    }
   }
   if (all.empty()) {
     state.SkipWithError("no submission succeeded");
@@ -147,6 +160,9 @@ void print_summary(std::FILE* out) {
                  name.c_str(), t.submitted, t.refused, static_cast<double>(t.submitted) / t.wall_s,
                  percentile(t.latencies_ms, 0.5), p99, percentile(t.latencies_ms, 1.0),
                  kTargetP99Ms, p99 < kTargetP99Ms ? "met" : "MISSED");
+  }
+  for (const auto& [why, count] : failure_kinds()) {
+    std::fprintf(out, "  not accepted: %lld x %s\n", count, why.c_str());
   }
 }
 
