@@ -191,6 +191,44 @@ TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
   }
 }
 
+TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
+  start_server(ServerOptions::with({"--max-attempts", "1"}));
+  Api http = api();
+  const Json doc = durable_sweep();
+  Json accepted = submit(http, "/api/v1/sweeps", doc.dump());
+  ASSERT_TRUE(accepted.contains("id"));
+  const int total = accepted["total_points"].get<int>();
+  const std::string url = url_of("sweeps", accepted["id"]);
+  auto [before, some] = poll_until(
+      [&] { return http.get(url).json(); },
+      [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
+  ASSERT_TRUE(some) << before.dump();
+  server().kill9();
+  ASSERT_LT(done_of(before), total) << "the sweep finished before the kill";
+
+  start_server();
+  Api again = api();
+  auto [sweep, final] = wait_for_state(again, url, 180s);
+  ASSERT_TRUE(final) << sweep.dump();
+  // Every point ended: the sweep succeeded, with the points running at the
+  // kill failed ("abandoned after 1 attempts") instead of run again.
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(done_of(sweep), total);
+  const int failed = count_of(sweep, "failed");
+  EXPECT_GE(failed, 1) << sweep.dump();
+  EXPECT_LE(failed, 2) << "more points abandoned than there are workers: " << sweep.dump();
+  Json abandoned = again.get(url + "/results?state=failed").json();
+  EXPECT_EQ(abandoned["total"], failed);
+  for (Json& item : abandoned["items"]) {
+    EXPECT_EQ(item["attempts"], 1) << item.dump();
+    ASSERT_TRUE(item["error"].is_object() || item["error"].is_string()) << item.dump();
+    EXPECT_NE(item["error"].dump().find("abandoned"), std::string::npos) << item.dump();
+    EXPECT_TRUE(item["result"].is_null()) << item.dump();
+  }
+  Json retried = again.get(url + "/results?state=succeeded&limit=1000").json();
+  for (Json& item : retried["items"]) EXPECT_EQ(item["attempts"], 1) << item.dump();
+}
+
 TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
   start_server();
   Api http = api();
