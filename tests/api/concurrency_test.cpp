@@ -74,7 +74,9 @@ TEST_F(Concurrency, SixteenClientsSubmitAndPoll) {
   for (const Outcome& o : outcomes) {
     EXPECT_TRUE(o.problem.empty()) << o.problem;
     EXPECT_EQ(o.state, "succeeded") << "job " << o.id;
-    EXPECT_TRUE(ids.insert(o.id).second) << "id " << o.id << " given twice";
+    if (o.id >= 0) {
+      EXPECT_TRUE(ids.insert(o.id).second) << "id " << o.id << " given twice";
+    }
     if (o.state == "succeeded") results[o.scenario].insert(o.final_error.dump());
   }
   EXPECT_EQ(ids.size(), outcomes.size());
