@@ -193,6 +193,58 @@ TEST_F(Jobs, TrajectoryJsonAndCsvAreConsistentWithTheCli) {
   EXPECT_EQ(csv.body, cli_csv);
 }
 
+// docs/api.md, Storage: a job keeps at most 2 000 samples, every k-th, the
+// last one kept. 300 s sampled every 10 ms is 30 001 samples.
+TEST_F(Jobs, TrajectoryIsDecimatedToTheCap) {
+  start_server();
+  Api http = api();
+  const std::string scenario =
+      R"({"movement_time_s": 300, "servoing": {"max_servos": 0}, "record": {"sample_period_s": 0.01}})";
+  const fs::path file = write("long.json", scenario);
+  Json accepted = submit(http, "/api/v1/jobs", scenario);
+  ASSERT_TRUE(accepted.contains("id"));
+  const std::string url = url_of("jobs", accepted["id"]);
+  auto [job, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final && job["state"] == "succeeded") << job.dump();
+
+  const CliRun cli = run_cli({"run", "--trajectory", (dir_ / "cli.csv").string(), file.string()});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const std::vector<std::string> all = csv_lines(read_file(dir_ / "cli.csv"));
+  ASSERT_GT(all.size(), 20000u);
+  const std::size_t recorded = all.size() - 1;
+
+  const Reply tr = http.get(url + "/trajectory");
+  ASSERT_EQ(tr.status, 200) << tr.describe();
+  Json t = tr.json();
+  Json& rows = t["rows"];
+  EXPECT_EQ(t["recorded_samples"], recorded);
+  EXPECT_EQ(t["stored_samples"], rows.size());
+  ASSERT_LE(rows.size(), 2000u);
+  ASSERT_GE(rows.size(), 1000u) << "every k-th sample with the smallest k that fits";
+  EXPECT_EQ(t["chain_m"].size(), rows.size());
+  // The stored rows are CLI rows 0, k, 2k, ... and the last one.
+  const auto time_of_cli_row = [&](std::size_t i) {
+    return std::strtod(csv_fields(all[i + 1])[0].c_str(), nullptr);
+  };
+  ASSERT_GE(rows.size(), 3u);
+  const double dt = 0.01;
+  const auto k = static_cast<std::size_t>(std::llround(rows[1][0].get<double>() / dt));
+  ASSERT_GE(k, 2u);
+  EXPECT_LE((recorded + k - 1) / k, 2000u);
+  for (std::size_t j = 0; j + 1 < rows.size(); ++j) {
+    ASSERT_LT(j * k, recorded);
+    EXPECT_EQ(rows[j][0].get<double>(), time_of_cli_row(j * k)) << "stored row " << j;
+  }
+  EXPECT_EQ(rows.back()[0].get<double>(), time_of_cli_row(recorded - 1)) << "the last one kept";
+  // The CSV holds the same rows.
+  const Reply csv = http.get(url + "/trajectory?format=csv");
+  ASSERT_EQ(csv.status, 200) << csv.describe();
+  const std::vector<std::string> lines = csv_lines(csv.body);
+  ASSERT_EQ(lines.size(), rows.size() + 1);
+  EXPECT_EQ(lines[0], all[0]);
+  EXPECT_EQ(lines.back(), all.back());
+}
+
 TEST_F(Jobs, TrajectoryOfAnUnfinishedJobIsAConflictAndAQueuedJobCancels) {
   start_server(ServerOptions::with({}, 1));
   Api http = api();
