@@ -170,6 +170,7 @@ TEST_F(Heuristics, InvalidInputsNameTheirField) {
   std::vector<std::pair<double, double>> many(10001, {3.0, 50.0});
   const Reply too_many = http.post("/api/v1/heuristics", points_body(many));
   EXPECT_TRUE(too_many.status == 413 || too_many.status == 422) << too_many.describe();
+  EXPECT_TRUE(field_mentions(too_many, "points")) << too_many.body;
   std::vector<std::pair<double, double>> limit(10000, {3.0, 50.0});
   const Reply at_limit = http.post("/api/v1/heuristics", points_body(limit));
   EXPECT_EQ(at_limit.status, 200) << at_limit.describe();
