@@ -42,7 +42,9 @@ class ConnectionPool {
       }
     }
     // Opened outside the lock: other threads need not wait for the pragmas.
-    return Lease(*this, std::make_unique<sqlite::Connection>(path_));
+    auto connection = std::make_unique<sqlite::Connection>(path_);
+    connection->set_writer_lock(&writer_lock_);
+    return Lease(*this, std::move(connection));
   }
 
  private:
@@ -53,6 +55,7 @@ class ConnectionPool {
 
   std::string path_;
   std::mutex mutex_;
+  std::mutex writer_lock_;  // one writing transaction at a time in this process
   std::vector<std::unique_ptr<sqlite::Connection>> idle_;
 };
 

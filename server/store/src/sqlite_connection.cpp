@@ -156,6 +156,7 @@ void Connection::fail(std::string_view what) const {
 
 // ---------------------------------------------------------------- Transaction
 Transaction::Transaction(Connection& connection, Mode mode) : connection_(connection) {
+  if (mode == Mode::Immediate && connection_.writer_lock()) writer_ = std::unique_lock(*connection_.writer_lock());
   connection_.exec(mode == Mode::Immediate ? "BEGIN IMMEDIATE" : "BEGIN");
 }
 

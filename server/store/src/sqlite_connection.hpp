@@ -6,6 +6,7 @@
 // sqlite3_errmsg and the file's path, so a log line says which database failed.
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -98,15 +99,25 @@ class Connection {
   // Throws std::runtime_error "<what>: <sqlite3_errmsg> (<path>)".
   [[noreturn]] void fail(std::string_view what) const;
 
+  // The lock that writers of this file in this process take in turn (see
+  // Transaction); null for a connection outside the pool.
+  void set_writer_lock(std::mutex* lock) { writer_lock_ = lock; }
+  std::mutex* writer_lock() const { return writer_lock_; }
+
  private:
   std::string path_;
   sqlite3* db_ = nullptr;
+  std::mutex* writer_lock_ = nullptr;
   std::unordered_map<std::string, std::unique_ptr<Statement>> statements_;
 };
 
 // BEGIN IMMEDIATE takes the write lock at once, so two writers never both read
 // and then collide on upgrading (which would fail with SQLITE_BUSY without
-// waiting); the busy timeout then queues them.
+// waiting). Writers of this process first queue on the pool's writer lock: a
+// mutex wakes the next writer as soon as the last one commits, where SQLite's
+// busy handler would sleep and poll (1, 2, 5 ... 100 ms), which under load
+// gave submissions 100 ms–1 s tails and, past the busy timeout, failures. The
+// busy timeout still covers another process on the same file.
 class Transaction {
  public:
   enum class Mode { Immediate, Deferred };
@@ -118,6 +129,7 @@ class Transaction {
 
  private:
   Connection& connection_;
+  std::unique_lock<std::mutex> writer_;  // held from BEGIN IMMEDIATE to COMMIT/ROLLBACK
   bool open_ = true;
 };
 
