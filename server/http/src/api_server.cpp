@@ -1,6 +1,7 @@
 #include "floatarm/server/http/api_server.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <stdexcept>
 
@@ -70,6 +71,7 @@ struct ApiServer::Impl {
   service::Service& service;
   HttpOptions options;
   httplib::Server server;
+  int listen_socket = -1;
 
   Impl(service::Service& s, HttpOptions o) : service(s), options(std::move(o)) {}
 
@@ -82,8 +84,21 @@ struct ApiServer::Impl {
 void ApiServer::Impl::configure() {
   const unsigned threads = options.http_threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // httplib's default options set SO_REUSEPORT, which lets a second server
+  // bind the same port and take half its connections: only SO_REUSEADDR here
+  // (a restart may rebind at once), so a port in use is an error. The socket
+  // is kept to widen its listen backlog after bind (see bind()).
+  server.set_socket_options([this](int socket) {
+    const int yes = 1;
+    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    listen_socket = socket;
+  });
   server.set_payload_max_length(options.max_body_bytes);
   server.set_keep_alive_max_count(1000);
+  // Replies are small and written in pieces (headers, body): without
+  // TCP_NODELAY, Nagle's algorithm meets the client's delayed ACK and a
+  // request can wait 40 ms for nothing.
+  server.set_tcp_nodelay(true);
   // An idle keep-alive connection holds a pool thread, and stop() waits for
   // it: two seconds keeps a shutdown prompt and the pool free.
   server.set_keep_alive_timeout(2);
@@ -245,6 +260,10 @@ int ApiServer::bind() {
     throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
                              " (address in use or not available)");
   }
+  // httplib listens with a backlog of 5: 32 clients connecting at once
+  // overflow it, and a dropped SYN is retried after 1 s. Listening again on
+  // the bound socket only changes the backlog.
+  if (impl_->listen_socket >= 0) ::listen(impl_->listen_socket, SOMAXCONN);
   return port;
 }
 
