@@ -1,5 +1,7 @@
 #include "floatarm/server/service/worker_pool.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +20,15 @@ namespace {
 constexpr auto kIdlePoll = std::chrono::milliseconds(200);
 
 unsigned max_running_studies(unsigned workers) { return workers >= 2 ? workers - 1 : 1; }
+
+// Workers compute for seconds at a time; the HTTP threads answer in
+// microseconds. A lower priority for the workers (Linux: per thread) lets a
+// request run as soon as it arrives instead of after the workers' time slices,
+// which keeps submission latency low while every core simulates.
+void lower_worker_priority() {
+  constexpr int kWorkerNice = 10;
+  setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kWorkerNice);
+}
 
 }  // namespace
 
@@ -59,6 +70,7 @@ void WorkerPool::cancel_study(std::int64_t study_id) {
 }
 
 void WorkerPool::worker_loop(unsigned number) {
+  lower_worker_priority();
   const std::string worker = "pid " + std::to_string(::getpid()) + " worker " + std::to_string(number);
   for (;;) {
     std::uint64_t generation = 0;
