@@ -33,6 +33,8 @@ Json sequence_json(double mass_ratio, double delta_e_percent, const core::Heuris
           {"delta_k_percent", s.delta_k_percent},    // eq 48
           {"n_k", s.n_k},                            // eq 49
           {"shift_percent", s.shift_percent},        // eq 50
+          {"reference_k_percent", s.reference_k_percent},  // Fig. 16's abscissa: k = T_u + i Δk
+          {"unshifted_percent", s.unshifted_percent},      // eq 46 at each k
           {"times_percent", s.times_percent}};
 }
 

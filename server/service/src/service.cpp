@@ -182,8 +182,18 @@ Json Service::sweeps(std::optional<store::State> state, store::Page page) {
 }
 
 Json Service::sweep_results(std::int64_t id, const store::PointFilter& filter, store::Page page) {
-  found(store_.sweep(id), "sweep", id);
-  return page_json(store_.points(id, filter, page), page, [](const store::PointRow& r) { return point_json(r); });
+  const store::SweepRow sweep = found(store_.sweep(id), "sweep", id);
+  const auto grid = grids_.get(id, sweep.spec_json);
+  const std::vector<study::FieldAxis>& fields = grid->spec().axes.fields;
+  return page_json(store_.points(id, filter, page), page, [&](const store::PointRow& r) {
+    Json point = point_json(r);
+    // The values of the field axes (docs/sweep-format.md), from the grid.
+    Json values = Json::object();
+    const study::SweepPoint p = grid->point(r.index);
+    for (std::size_t i = 0; i < fields.size() && i < p.field_values.size(); ++i) values[fields[i].path] = p.field_values[i];
+    point["fields"] = std::move(values);
+    return point;
+  });
 }
 
 std::string Service::sweep_results_csv(std::int64_t id, const store::PointFilter& filter, store::Page page) {
