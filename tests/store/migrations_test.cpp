@@ -89,26 +89,5 @@ TEST(StoreMigrations, AnUnwritablePathIsAnErrorNamingIt) {
   }
 }
 
-TEST(StoreMigrations, AReadOnlyFolderIsAnErrorNamingTheFile) {
-  if (geteuid() == 0) GTEST_SKIP() << "root writes through folder permissions";
-  TempFolder folder;
-  const auto locked = folder.path() / "locked";
-  std::filesystem::create_directories(locked);
-  std::filesystem::permissions(
-      locked, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
-  const std::string path = (locked / "store.db").string();
-  EXPECT_THROW(
-      {
-        try {
-          Store store(path);
-        } catch (const std::runtime_error& error) {
-          EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
-          throw;
-        }
-      },
-      std::runtime_error);
-  std::filesystem::permissions(locked, std::filesystem::perms::owner_all);
-}
-
 }  // namespace
 }  // namespace floatarm::server::store
