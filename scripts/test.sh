@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The test command (README): installs what the project needs, builds with
-# warnings as errors, runs every test, then rebuilds under AddressSanitizer and
-# UndefinedBehaviorSanitizer and runs every test again.
+# The test command (README): installs what the project needs (Debian packages,
+# the pinned npm packages, the dashboard build), builds with warnings as
+# errors, runs every test (the C++ suites, the API against a real `floatarm
+# serve`, the dashboard in headless Chromium), then rebuilds under
+# AddressSanitizer and UndefinedBehaviorSanitizer and runs every C++ and API
+# test again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
