@@ -111,6 +111,8 @@ Connection::Connection(std::string path) : path_(std::move(path)) {
     // be written fails here, the first statement that touches it.
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
+    // Checkpoints run on the store's own thread (checkpointer.hpp), not in a COMMIT.
+    exec("PRAGMA wal_autocheckpoint=0");
     exec("PRAGMA foreign_keys=ON");
     // 32 MiB of page cache (an upper bound, filled on use) instead of 2 MiB:
     // a sweep of 100 000 points with its indices is about 35 MB, and a smaller

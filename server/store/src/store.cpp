@@ -32,6 +32,7 @@ Store::Store(std::string path) : impl_(std::make_unique<Impl>(std::move(path))) 
   create_parent_folder(impl_->path);
   auto connection = impl_->pool.acquire();
   impl_->version = migrate(*connection);
+  impl_->checkpointer = std::make_unique<Checkpointer>(impl_->path);
 }
 
 Store::~Store() = default;

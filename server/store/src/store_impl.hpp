@@ -3,6 +3,9 @@
 // a caller's transaction.
 #include <string>
 
+#include <memory>
+
+#include "checkpointer.hpp"
 #include "connection_pool.hpp"
 #include "floatarm/server/store/store.hpp"
 #include "sqlite_connection.hpp"
@@ -14,6 +17,7 @@ struct Store::Impl {
   std::string path;
   int version = 0;
   ConnectionPool pool;
+  std::unique_ptr<Checkpointer> checkpointer;  // started once the schema is current
 };
 
 // Page values as SQLite's signed integers (a limit past INT64_MAX means "all").
