@@ -268,6 +268,11 @@ TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
   for (std::size_t i = 0; i < early["items"].size(); ++i) {
     EXPECT_EQ(items[i], early["items"][i]) << "evaluation " << i;
   }
+  // The result counts them as replayed (answered from the store).
+  ASSERT_TRUE(study["result"].is_object()) << study.dump();
+  EXPECT_GE(study["result"]["replayed"].get<std::size_t>(), early["items"].size())
+      << study["result"].dump();
+  EXPECT_EQ(study["result"]["discarded"], 0) << study["result"].dump();
   // And the whole sequence is the one an uninterrupted run asks for.
   const fs::path file = write("study.json", doc.dump());
   const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(),
