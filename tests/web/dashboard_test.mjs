@@ -272,6 +272,27 @@ describe('dashboard', () => {
     });
   });
 
+  test('a sweep with a field axis has a heatmap per mass ratio and field value', async () => {
+    const created = await api('POST', '/sweeps', {
+      base: { movement_time_s: 5, servoing: { max_servos: 0 } },
+      axes: { mass_ratios: [3, 25], targets: [[0, 1], [1, 1]], fields: [{ path: 'controller.omega_n', values: [8, 12] }] },
+    });
+    assert.equal(created.status, 202, JSON.stringify(created.body));
+    await withPage('sweep-fields', `#/sweeps/${created.body.id}`, [], async (page) => {
+      await page.waitForSelector('#sweep-detail[data-state=succeeded]', { timeout: 30000 });
+      await page.waitForFunction(() => document.querySelectorAll('table.heatmap .cell.done, table.heatmap .cell.failed').length === 8);
+      const tables = await page.locator('table.heatmap').evaluateAll((ts) => ts.map((t) => [t.dataset.massRatio, t.dataset.fields, t.caption.textContent]));
+      assert.deepEqual(tables, [
+        ['3', '{"controller.omega_n":8}', 'R_M = 3 · controller.omega_n = 8'],
+        ['3', '{"controller.omega_n":12}', 'R_M = 3 · controller.omega_n = 12'],
+        ['25', '{"controller.omega_n":8}', 'R_M = 25 · controller.omega_n = 8'],
+        ['25', '{"controller.omega_n":12}', 'R_M = 25 · controller.omega_n = 12'],
+      ]);
+      // one point per cell: the field values are no longer stacked
+      assert.equal(await page.locator('table.heatmap td.cell-multi:has(.cell + .cell)').count(), 0);
+    });
+  });
+
   test('a tiny study shows its convergence, its coefficients and Figs. 14-16', async () => {
     await withPage('study', '#/studies', [], async (page) => {
       await page.fill('input[name="training.mass_ratios"]', '3');
@@ -297,6 +318,32 @@ describe('dashboard', () => {
       const fitted = await page.textContent('#coefficient-table tr[data-name=a0] td:nth-child(6)');
       assert.ok(Number.isFinite(Number(fitted)), `fitted a0: ${fitted}`);
       await page.waitForFunction(() => document.querySelectorAll('.figs .uplot').length === 3);
+      // Fig. 16 as the paper draws it: S_u against the reference k, eq 46's
+      // curve and the shifted instants, for the paper's and the fitted coefficients
+      // (redrawn with the fitted coefficients once the study finished)
+      await page.waitForFunction(() => [...document.querySelectorAll('[data-plot=fig16] .u-legend .u-label')].some((l) => l.textContent.startsWith('fitted')));
+      const fig16 = page.locator('[data-plot=fig16]');
+      assert.equal(await fig16.getAttribute('data-x-axis'), 'reference k (% of T)');
+      const h16 = await api('POST', '/heuristics', { points: [{ mass_ratio: 3, delta_e_percent: 100 }] });
+      const p16 = h16.body.points[0];
+      assert.ok(p16.reference_k_percent.length > 1 && p16.times_percent.length === p16.reference_k_percent.length, JSON.stringify(p16));
+      assert.ok(Number(await fig16.getAttribute('data-points')) >= p16.reference_k_percent.length);
+      assert.deepEqual(await fig16.locator('.u-legend .u-series:not(:first-child) .u-label').allTextContents(),
+        ['paper: eq 46 (unshifted)', 'paper: S_u (shifted)', 'fitted: eq 46 (unshifted)', 'fitted: S_u (shifted)']);
+      await page.locator('.figs').screenshot({ path: join(artifacts, 'study-figs.png') });
+      // instants not one per reference k: against the update number, with a note
+      await page.route('**/api/v1/heuristics', async (route) => {
+        const res = await route.fetch();
+        const body = await res.json();
+        for (const p of body.points) p.times_percent = p.times_percent.slice(1);
+        await route.fulfill({ response: res, json: body });
+      });
+      await page.click('.fig16-controls button');
+      await page.waitForSelector('[data-plot=fig16][data-x-axis="update k"]');
+      assert.ok(Number(await page.getAttribute('[data-plot=fig16]', 'data-points')) >= p16.times_percent.length - 1);
+      assert.deepEqual(await fig16.locator('.u-legend .u-series:not(:first-child) .u-label').allTextContents(), ['paper', 'fitted']);
+      assert.match(await page.textContent('.figs .fig-note'), /update number/);
+      await page.unroute('**/api/v1/heuristics');
       await page.waitForSelector('#objective-table');
       await page.check('input[name=log_scale]');
       await page.waitForSelector('[data-plot=convergence] .uplot canvas');

@@ -37,7 +37,8 @@ function markersPlugin(markers) {
 }
 
 // A line plot that follows its container's width.
-// series: [{label, color, dash, points: bool (points only), width, stepped}]
+// series: [{label, color, dash, points: bool (points only), width, stepped,
+// spanGaps: bool (join across nulls, for series on a shared x of several)}]
 // data: [xs, ys1, ys2, ...]
 export function plot(container, opts) {
   const {
@@ -53,7 +54,7 @@ export function plot(container, opts) {
       stroke: color,
       width: d.width ?? 1.5,
       dash: d.dash,
-      spanGaps: false,
+      spanGaps: !!d.spanGaps,
       points: { show: !!d.points, size: d.pointSize || 5, fill: color, stroke: color },
     };
     if (d.points && !d.line) entry.paths = () => null;

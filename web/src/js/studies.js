@@ -152,11 +152,40 @@ async function heuristicCurves(coefficients, rm16, de16) {
   if (coefficients) body.coefficients = coefficients;
   const r = await post('/heuristics', body);
   const p = r.points;
+  const last = p[p.length - 1];
   return {
     tu: p.slice(0, FIG14_RM.length).map((x) => x.t_u_base_percent),
     kt: p.slice(FIG14_RM.length, FIG14_RM.length + FIG15_DE.length).map((x) => x.k_t),
-    times: p[p.length - 1].times_percent || [],
+    times: last.times_percent || [],
+    refK: last.reference_k_percent || [],
+    unshifted: last.unshifted_percent || [],
   };
+}
+
+// Fig. 16 as the paper draws it: S_u against the reference k (eq 48's steps
+// k = T_u + iΔk), eq 46's unshifted curve and the shifted, final instants
+// (eqs 49–50), for every coefficient set on one x (the union of their k).
+// `sets`: [{curves, style: {label, color, dash}}]. Null when some set's
+// instants are not one per reference k (then Fig. 16 falls back to S_u
+// against the update number).
+function fig16AgainstK(sets) {
+  for (const { curves: c } of sets) {
+    if (c.refK.length === 0 || c.times.length !== c.refK.length || c.unshifted.length !== c.refK.length) return null;
+  }
+  const xs = [...new Set(sets.flatMap(({ curves: c }) => c.refK))].sort((a, b) => a - b);
+  const at = (ks, vs) => {
+    const m = new Map(ks.map((k, i) => [k, vs[i]]));
+    return xs.map((x) => (m.has(x) ? m.get(x) : null));
+  };
+  const series = [];
+  const data = [xs];
+  for (const { curves: c, style } of sets) {
+    series.push({ label: `${style.label}: eq 46 (unshifted)`, color: style.color, width: 1.5, dash: [2, 3], spanGaps: true });
+    data.push(at(c.refK, c.unshifted));
+    series.push({ label: `${style.label}: S_u (shifted)`, color: style.color, width: 2, dash: style.dash, points: true, line: true, spanGaps: true });
+    data.push(at(c.refK, c.times));
+  }
+  return { series, data, points: xs.length };
 }
 
 export function createStudiesView(root) {
@@ -408,14 +437,36 @@ export function createStudiesView(root) {
       title: 'Fig. 15: k_T against Δe (eq 44)', xLabel: 'Δe (% of arm length)', yLabel: 'k_T', height: 200,
       series: mine ? [sPaper, sFit] : [sPaper], data: mine ? [FIG15_DE, paper.kt, mine.kt] : [FIG15_DE, paper.kt],
     }));
-    const n = Math.max(paper.times.length, mine ? mine.times.length : 0);
-    const ks = Array.from({ length: n }, (_, k) => k + 1);
-    const pad = (a) => ks.map((k) => (k <= a.length ? a[k - 1] : null));
-    c.figs.push(plot(mkBox('fig16'), {
-      title: `Fig. 16: update sequence at R_M = ${rm}, Δe = ${de} % (eqs 46–50)`, xIntegers: true, xLabel: 'update k', yLabel: 'S_u (% of T)', height: 200,
-      series: mine ? [{ ...sPaper, points: true, line: true }, { ...sFit, points: true, line: true }] : [{ ...sPaper, points: true, line: true }],
-      data: mine ? [ks, pad(paper.times), pad(mine.times)] : [ks, pad(paper.times)],
-    }));
+    const sets = [{ curves: paper, style: sPaper }];
+    if (mine) sets.push({ curves: mine, style: sFit });
+    const title16 = `Fig. 16: update instants at R_M = ${rm}, Δe = ${de} % (eqs 46–50)`;
+    const wrap16 = h('div', { class: 'fig-wrap' });
+    c.figBox.append(wrap16);
+    const box16 = h('div', { class: 'plot fig', 'data-plot': 'fig16' });
+    wrap16.append(box16);
+    const byK = fig16AgainstK(sets);
+    if (byK) {
+      box16.dataset.xAxis = 'reference k (% of T)';
+      box16.dataset.points = String(byK.points);
+      c.figs.push(plot(box16, {
+        title: title16, xLabel: 'reference k (% of T)', yLabel: 'S_u (% of T)', height: 240,
+        series: byK.series, data: byK.data,
+      }));
+    } else {
+      // the instants are not one per reference k: S_u against the update number
+      const n = Math.max(...sets.map((x) => x.curves.times.length));
+      const ks = Array.from({ length: n }, (_, k) => k + 1);
+      const pad = (a) => ks.map((k) => (k <= a.length ? a[k - 1] : null));
+      box16.dataset.xAxis = 'update k';
+      box16.dataset.points = String(n);
+      c.figs.push(plot(box16, {
+        title: title16, xIntegers: true, xLabel: 'update k', yLabel: 'S_u (% of T)', height: 240,
+        series: sets.map((x) => ({ ...x.style, points: true, line: true })),
+        data: [ks, ...sets.map((x) => pad(x.curves.times))],
+      }));
+      wrap16.append(h('p', { class: 'muted small fig-note' },
+        'The final instants are not one per reference k here, so they are drawn against the update number, without eq 46\'s curve.'));
+    }
   }
 
   return {

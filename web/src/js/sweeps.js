@@ -1,7 +1,8 @@
 // View 2: sweeps. The list with progress, a small creation form, and one sweep
-// as a heatmap over the target grid per mass ratio (and schedule), each cell
-// showing the error after each movement as the paper's Tables I and II print
-// it (61:30:17:12:1), coloured by the final error; filters; CSV download.
+// as a heatmap over the target grid per mass ratio (and schedule and
+// field-axis values), each cell showing the error after each movement as the
+// paper's Tables I and II print it (61:30:17:12:1), coloured by the final
+// error; filters; CSV download.
 import { get, post, query, csvUrl } from './api.js';
 import {
   h, put, documentBox, fmt, fmtTime, field, numberInput, select, num, parseList, clearErrors, showError, stateBadge,
@@ -99,16 +100,38 @@ function heatmapLegend(what = 'final error') {
     h('span', { class: 'cell-key pending' }, 'not run yet'));
 }
 
-// One table per (mass ratio, schedule): rows y descending (as the paper draws
-// the plane), columns x ascending.
-function heatmaps(points, scheduleLabels, colourBy) {
+// The paths of the field axes (docs/sweep-format.md, `axes.fields`) that the
+// points carry values of (`fields`), in the spec's order.
+function fieldPaths(spec, points) {
+  const carried = new Set();
+  for (const p of points) for (const k of Object.keys(p.fields || {})) carried.add(k);
+  const paths = [];
+  const f = spec && spec.axes && spec.axes.fields;
+  if (Array.isArray(f)) for (const x of f) if (x && carried.has(x.path) && !paths.includes(x.path)) paths.push(x.path);
+  for (const k of carried) if (!paths.includes(k)) paths.push(k);
+  return paths;
+}
+
+const fieldValue = (p, path) => {
+  const v = p.fields ? p.fields[path] : undefined;
+  return v === undefined ? null : v;
+};
+
+// null first, then ascending
+const byValue = (a, b) => (a === b ? 0 : a === null ? -1 : b === null ? 1 : a - b);
+
+// One table per (mass ratio, schedule, field-axis values): rows y descending
+// (as the paper draws the plane), columns x ascending.
+function heatmaps(points, scheduleLabels, colourBy, paths = []) {
   const groups = new Map();
   for (const p of points) {
-    const key = `${p.mass_ratio}|${p.schedule_index}`;
-    if (!groups.has(key)) groups.set(key, { mass_ratio: p.mass_ratio, schedule_index: p.schedule_index, points: [] });
+    const values = paths.map((path) => fieldValue(p, path));
+    const key = JSON.stringify([p.mass_ratio, p.schedule_index, values]);
+    if (!groups.has(key)) groups.set(key, { mass_ratio: p.mass_ratio, schedule_index: p.schedule_index, values, points: [] });
     groups.get(key).points.push(p);
   }
-  const list = [...groups.values()].sort((a, b) => a.mass_ratio - b.mass_ratio || a.schedule_index - b.schedule_index);
+  const list = [...groups.values()].sort((a, b) => a.mass_ratio - b.mass_ratio || a.schedule_index - b.schedule_index
+    || a.values.reduce((r, v, k) => r || byValue(v, b.values[k]), 0));
   return list.map((g) => {
     const xs = [...new Set(g.points.map((p) => p.target_m[0]))].sort((a, b) => a - b);
     const ys = [...new Set(g.points.map((p) => p.target_m[1]))].sort((a, b) => b - a);
@@ -119,8 +142,11 @@ function heatmaps(points, scheduleLabels, colourBy) {
       cells.get(k).push(p);
     }
     const sched = g.schedule_index >= 0 && scheduleLabels[g.schedule_index] ? `, ${scheduleLabels[g.schedule_index]}` : '';
-    const table = h('table', { class: 'heatmap', 'data-mass-ratio': g.mass_ratio },
-      h('caption', {}, `R_M = ${fmt(g.mass_ratio, 4)}${sched}`),
+    const title = [`R_M = ${fmt(g.mass_ratio, 4)}`, ...paths.map((path, k) => `${path} = ${fmt(g.values[k], 4)}`)].join(' · ');
+    const attrs = { class: 'heatmap', 'data-mass-ratio': g.mass_ratio };
+    if (paths.length) attrs['data-fields'] = JSON.stringify(Object.fromEntries(paths.map((path, k) => [path, g.values[k]])));
+    const table = h('table', attrs,
+      h('caption', {}, `${title}${sched}`),
       h('thead', {}, h('tr', {}, h('th', { class: 'corner' }, 'y \\ x (m)'), ...xs.map((x) => h('th', {}, fmt(x, 4))))),
       h('tbody', {}, ...ys.map((y) => h('tr', {}, h('th', {}, fmt(y, 4)), ...xs.map((x) => {
         const ps = cells.get(`${x}|${y}`) || [];
@@ -236,7 +262,7 @@ export function createSweepsView(root) {
 
   function buildFrame(id, sw) {
     const labels = scheduleLabels(sw.spec);
-    const f = { id, labels };
+    const f = { id, labels, spec: sw.spec };
     f.stateSel = select('state', [['', 'every state'], ...STATES.map((s) => [s, s])], filters.state);
     f.mrSel = select('mass_ratio', [['', 'every R_M']], '');
     f.schedSel = labels.length > 1 ? select('schedule', [['', 'every schedule'], ...labels.map((l, k) => [String(k), l])], filters.schedule) : null;
@@ -244,7 +270,7 @@ export function createSweepsView(root) {
     f.legend = h('div', {}, heatmapLegend());
     f.colourSel.addEventListener('change', () => {
       put(f.legend, heatmapLegend(f.colourSel.value === 'first' ? 'first-movement error' : 'final error'));
-      if (f.items) put(f.maps, ...heatmaps(f.items, f.labels, f.colourSel.value));
+      if (f.items) put(f.maps, ...heatmaps(f.items, f.labels, f.colourSel.value, fieldPaths(f.spec, f.items)));
     });
     f.csv = h('a', { class: 'button csv', download: `sweep-${id}.csv` }, '⬇ CSV');
     const setCsv = () => f.csv.setAttribute('href', csvUrl(`/sweeps/${id}/results`, { state: filters.state, mass_ratio: filters.mass_ratio, schedule: filters.schedule }));
@@ -299,7 +325,7 @@ export function createSweepsView(root) {
       h('dt', {}, 'mean NUM_u, EN_j'), h('dd', {}, `${fmt(overall.mean_num_updates)}, ${fmt(overall.mean_energy_J)} J`)) : '');
     put(f.note, items.length < total ? h('p', { class: 'muted small' }, `showing ${items.length} of ${total} points`) : '');
     f.items = items;
-    const maps = heatmaps(items, f.labels, f.colourSel.value);
+    const maps = heatmaps(items, f.labels, f.colourSel.value, fieldPaths(f.spec, items));
     put(f.maps, ...(maps.length ? maps : [h('p', { class: 'muted' }, 'No point matches the filters.')]));
     f.maps.dataset.points = String(items.length);
     // a big sweep is fetched less often
