@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <initializer_list>
-#include <regex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "server_process.hpp"
@@ -123,10 +123,21 @@ inline ::testing::AssertionResult is_error(const Reply& r, int status,
   return ::testing::AssertionSuccess();
 }
 
+// "2026-12-15T02:10:00.123Z". Checked character by character: std::regex
+// trips GCC 12's maybe-uninitialized warning in the sanitizer build.
+inline bool matches_timestamp(const std::string& text) {
+  static constexpr std::string_view kShape = "dddd-dd-ddTdd:dd:dd.dddZ";
+  if (text.size() != kShape.size()) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const bool digit = text[i] >= '0' && text[i] <= '9';
+    if (kShape[i] == 'd' ? !digit : text[i] != kShape[i]) return false;
+  }
+  return true;
+}
+
 inline ::testing::AssertionResult is_timestamp(const Json& value) {
-  static const std::regex pattern(R"(^\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}\.\d{3}Z$)");
   if (!value.is_string()) return ::testing::AssertionFailure() << "not a string: " << value;
-  if (!std::regex_match(value.get<std::string>(), pattern)) {
+  if (!matches_timestamp(value.get<std::string>())) {
     return ::testing::AssertionFailure() << "not ISO 8601 UTC with milliseconds: " << value;
   }
   return ::testing::AssertionSuccess();
