@@ -38,6 +38,11 @@ void apply_counts(sqlite::Connection& connection, std::int64_t sweep_id, const C
 // was requested, else succeeded. Returns true when it ended now.
 bool settle_sweep(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs now);
 
+// Cancels one job or study (`table` is "jobs" or "studies", never user input):
+// queued -> cancelled at once; running -> cancel_requested, which the worker
+// honours when it finishes; final -> a conflict, nothing changed.
+CancelResult cancel_unit(sqlite::Connection& connection, const std::string& table, std::int64_t id);
+
 // "abandoned after N attempts (the server stopped while it ran)" as SQL.
 inline constexpr const char* kAbandonedErrorSql =
     "'abandoned after ' || attempts || ' attempts (the server stopped while it ran)'";

@@ -124,12 +124,11 @@ std::optional<std::string> Store::job_trajectory(std::int64_t id) {
   return query->column_text(0);
 }
 
-CancelResult Store::cancel_job(std::int64_t id) {
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
+CancelResult cancel_unit(sqlite::Connection& connection, const std::string& table, std::int64_t id) {
+  sqlite::Transaction transaction(connection);
   CancelResult result;
   {
-    auto query = connection->prepare("SELECT state FROM jobs WHERE id = ?1");
+    auto query = connection.prepare("SELECT state FROM " + table + " WHERE id = ?1");
     query->bind(1, id);
     if (!query->step()) return result;
     result.found = true;
@@ -140,18 +139,24 @@ CancelResult Store::cancel_job(std::int64_t id) {
     return result;
   }
   if (result.state == State::Queued) {
-    auto cancel = connection->prepare(
-        "UPDATE jobs SET state = 'cancelled', cancel_requested = 1, finished_ms = ?2 "
-        "WHERE id = ?1");
+    auto cancel = connection.prepare("UPDATE " + table +
+                                     " SET state = 'cancelled', cancel_requested = 1, finished_ms = ?2 "
+                                     "WHERE id = ?1");
     cancel->bind(1, id).bind(2, now_ms()).run();
     result.state = State::Cancelled;
   } else {
-    // Running: the worker's finish_job sees the request and ends it cancelled.
-    auto request = connection->prepare("UPDATE jobs SET cancel_requested = 1 WHERE id = ?1");
+    // Running: a job's finish_job ends it cancelled; a study polls
+    // study_cancel_requested between evaluations.
+    auto request = connection.prepare("UPDATE " + table + " SET cancel_requested = 1 WHERE id = ?1");
     request->bind(1, id).run();
   }
   transaction.commit();
   return result;
+}
+
+CancelResult Store::cancel_job(std::int64_t id) {
+  auto connection = impl_->pool.acquire();
+  return cancel_unit(*connection, "jobs", id);
 }
 
 }  // namespace floatarm::server::store

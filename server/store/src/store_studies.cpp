@@ -233,32 +233,7 @@ PageOf<StudyRow> Store::studies(std::optional<State> state, Page page) {
 
 CancelResult Store::cancel_study(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  CancelResult result;
-  {
-    auto query = connection->prepare("SELECT state FROM studies WHERE id = ?1");
-    query->bind(1, id);
-    if (!query->step()) return result;
-    result.found = true;
-    result.state = read_state(*query, 0);
-  }
-  if (is_final(result.state)) {
-    result.conflict = true;
-    return result;
-  }
-  if (result.state == State::Queued) {
-    auto cancel = connection->prepare(
-        "UPDATE studies SET state = 'cancelled', cancel_requested = 1, finished_ms = ?2 "
-        "WHERE id = ?1");
-    cancel->bind(1, id).bind(2, now_ms()).run();
-    result.state = State::Cancelled;
-  } else {
-    // Running: the study polls study_cancel_requested between evaluations.
-    auto request = connection->prepare("UPDATE studies SET cancel_requested = 1 WHERE id = ?1");
-    request->bind(1, id).run();
-  }
-  transaction.commit();
-  return result;
+  return cancel_unit(*connection, "studies", id);
 }
 
 }  // namespace floatarm::server::store
