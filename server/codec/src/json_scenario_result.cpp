@@ -8,7 +8,6 @@ namespace floatarm::server::codec {
 namespace {
 
 Json vector_json(const core::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
 Json movement_to_json(const core::MovementResult& m) {
   return Json{{"index", m.index},

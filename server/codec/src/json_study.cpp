@@ -28,7 +28,6 @@ study::Algorithm read_algorithm(const Json& value, const std::string& path) {
   throw core::SpecError(path, "must be one of " + listed + " (got \"" + name + "\")");
 }
 
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
 void read_stopping_members(ObjectReader& reader, study::StoppingCriteria& stopping) {
   reader.read_integer("maxeval", stopping.max_evaluations);

@@ -8,7 +8,6 @@
 namespace floatarm::server::codec {
 namespace {
 
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
 Json summary_to_json(const study::Summary& s) {
   Json out = Json::object();

@@ -14,7 +14,7 @@ namespace {
 
 using codec::Json;
 
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+using codec::number_or_null;
 
 // What list views show of a finished job.
 Json job_summary(const core::ScenarioResult& result) {

@@ -14,7 +14,7 @@ namespace {
 
 using codec::Json;
 
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+using codec::number_or_null;
 
 Json point_json(const core::Vec3& p) {
   return Json::array({number_or_null(p.x()), number_or_null(p.y()), number_or_null(p.z())});

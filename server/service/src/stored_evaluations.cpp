@@ -11,7 +11,7 @@ namespace {
 
 using codec::Json;
 
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+using codec::number_or_null;
 double number_or_nan(const Json& object, const char* key) {
   const auto it = object.find(key);
   return it != object.end() && it->is_number() ? it->get<double>()

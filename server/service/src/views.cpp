@@ -15,7 +15,7 @@ namespace {
 
 using codec::Json;
 
-Json number_or_null(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+using codec::number_or_null;
 
 // Stored JSON text back as a value ("" = null).
 Json stored(const std::string& text) { return text.empty() ? Json(nullptr) : Json::parse(text); }
