@@ -11,8 +11,8 @@
 #include "floatarm/server/service/point_summary.hpp"
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/server/service/views.hpp"
-#include "request_body.hpp"
 #include "floatarm/study/sweep_runner.hpp"
+#include "request_body.hpp"
 
 namespace floatarm::server::service {
 namespace {
@@ -32,8 +32,9 @@ ErrorKind kind_of_refusal(const core::SpecError& e) {
 void check_points(std::uint64_t points, std::uint64_t limit, const std::string& field) {
   if (points > limit) {
     throw ServiceError(ErrorKind::TooLarge,
-                       field + ": " + std::to_string(points) + " points exceed the server's limit of " +
-                           std::to_string(limit) + " points per sweep",
+                       field + ": " + std::to_string(points) +
+                           " points exceed the server's limit of " + std::to_string(limit) +
+                           " points per sweep",
                        field);
   }
 }
@@ -87,27 +88,37 @@ store::RecoveryReport Service::start() {
 
 void Service::stop() { pool_.stop(); }
 
+namespace {
+
+[[noreturn]] void queue_full(std::uint64_t queued, std::uint64_t units, std::uint64_t limit) {
+  throw ServiceError(ErrorKind::QueueFull,
+                     "the queue holds " + std::to_string(queued) + " units; " +
+                         std::to_string(units) + " more would pass its limit of " +
+                         std::to_string(limit) + ": retry when it has drained");
+}
+
+}  // namespace
+
 void Service::check_queue_room(std::uint64_t units) {
   const std::uint64_t queued = store_.queued_units();
-  if (queued + units > limits_.queue_limit) {
-    throw ServiceError(ErrorKind::QueueFull,
-                       "the queue holds " + std::to_string(queued) + " units; " + std::to_string(units) +
-                           " more would pass its limit of " + std::to_string(limits_.queue_limit) +
-                           ": retry when it has drained");
-  }
+  if (queued + units > limits_.queue_limit) queue_full(queued, units, limits_.queue_limit);
 }
 
 Submitted Service::submit_job(std::string_view body) {
-  const core::ScenarioSpec spec = decode_body(body, [](const Json& j) { return codec::scenario_from_json(j); });
-  check_queue_room(1);
-  const std::int64_t id = store_.insert_job(codec::scenario_to_json(spec).dump());
+  const core::ScenarioSpec spec =
+      decode_body(body, [](const Json& j) { return codec::scenario_from_json(j); });
+  // The queue limit is checked in the transaction that inserts the job.
+  const store::Admission admission =
+      store_.admit_job(codec::scenario_to_json(spec).dump(), limits_.queue_limit);
+  if (!admission.id) queue_full(admission.queued, 1, limits_.queue_limit);
   pool_.notify();
-  return submitted("jobs", id);
+  return submitted("jobs", *admission.id);
 }
 
 Submitted Service::submit_sweep(std::string_view body) {
-  const study::SweepSpec spec =
-      decode_body(body, [](const Json& j) { return codec::sweep_document_from_json(j).sweep; }, kind_of_refusal);
+  const study::SweepSpec spec = decode_body(
+      body, [](const Json& j) { return codec::sweep_document_from_json(j).sweep; },
+      kind_of_refusal);
   const study::SweepGrid grid(spec);
   check_points(grid.size(), limits_.max_sweep_points, "axes");
   check_queue_room(grid.size());
@@ -120,14 +131,17 @@ Submitted Service::submit_sweep(std::string_view body) {
 }
 
 Submitted Service::submit_study(std::string_view body) {
-  const study::StudySpec spec =
-      decode_body(body, [](const Json& j) { return codec::study_document_from_json(j).study; }, kind_of_refusal);
+  const study::StudySpec spec = decode_body(
+      body, [](const Json& j) { return codec::study_document_from_json(j).study; },
+      kind_of_refusal);
   check_points(study::SweepGrid(spec.training).size(), limits_.max_sweep_points, "training.axes");
   if (spec.validation) {
-    check_points(study::SweepGrid(*spec.validation).size(), limits_.max_sweep_points, "validation.axes");
+    check_points(study::SweepGrid(*spec.validation).size(), limits_.max_sweep_points,
+                 "validation.axes");
   }
   check_queue_room(1);
-  const auto maxeval = static_cast<std::uint64_t>(std::max(0, spec.optimizer.stopping.max_evaluations));
+  const auto maxeval =
+      static_cast<std::uint64_t>(std::max(0, spec.optimizer.stopping.max_evaluations));
   const std::int64_t id = store_.insert_study(codec::study_to_json(spec).dump(), maxeval);
   pool_.notify();
   return submitted("studies", id);
@@ -137,31 +151,39 @@ Json Service::health() {
   return {{"status", "ok"},
           {"version", FLOATARM_VERSION},
           {"workers", pool_.workers()},
-          {"queue", {{"queued", store_.queued_units()}, {"running", store_.running_units()},
-                     {"limit", limits_.queue_limit}}}};
+          {"queue",
+           {{"queued", store_.queued_units()},
+            {"running", store_.running_units()},
+            {"limit", limits_.queue_limit}}}};
 }
 
 // ------------------------------------------------------------------ jobs
 Json Service::job(std::int64_t id) { return job_json(found(store_.job(id), "job", id), true); }
 
 Json Service::jobs(std::optional<store::State> state, store::Page page) {
-  return page_json(store_.jobs(state, page), page, [](const store::JobRow& r) { return job_json(r, false); });
+  return page_json(store_.jobs(state, page), page,
+                   [](const store::JobRow& r) { return job_json(r, false); });
 }
 
 Json Service::job_trajectory(std::int64_t id) {
   const store::JobRow row = found(store_.job(id), "job", id);
   if (row.state != store::State::Succeeded) {
     throw ServiceError(ErrorKind::Conflict,
-                       "job " + std::to_string(id) + " is " + std::string(store::to_string(row.state)) +
+                       "job " + std::to_string(id) + " is " +
+                           std::string(store::to_string(row.state)) +
                            ": a trajectory exists once it succeeded",
                        "state");
   }
   const std::optional<std::string> text = store_.job_trajectory(id);
-  if (!text) throw ServiceError(ErrorKind::NotFound, "job " + std::to_string(id) + " has no trajectory", "id");
+  if (!text)
+    throw ServiceError(ErrorKind::NotFound, "job " + std::to_string(id) + " has no trajectory",
+                       "id");
   return Json::parse(*text);
 }
 
-std::string Service::job_trajectory_csv(std::int64_t id) { return trajectory_csv(job_trajectory(id)); }
+std::string Service::job_trajectory_csv(std::int64_t id) {
+  return trajectory_csv(job_trajectory(id));
+}
 
 Json Service::cancel_job(std::int64_t id) {
   check_cancel(store_.cancel_job(id), "job", id);
@@ -178,7 +200,8 @@ Json Service::sweep(std::int64_t id) {
 }
 
 Json Service::sweeps(std::optional<store::State> state, store::Page page) {
-  return page_json(store_.sweeps(state, page), page, [](const store::SweepRow& r) { return sweep_json(r); });
+  return page_json(store_.sweeps(state, page), page,
+                   [](const store::SweepRow& r) { return sweep_json(r); });
 }
 
 Json Service::sweep_results(std::int64_t id, const store::PointFilter& filter, store::Page page) {
@@ -190,13 +213,15 @@ Json Service::sweep_results(std::int64_t id, const store::PointFilter& filter, s
     // The values of the field axes (docs/sweep-format.md), from the grid.
     Json values = Json::object();
     const study::SweepPoint p = grid->point(r.index);
-    for (std::size_t i = 0; i < fields.size() && i < p.field_values.size(); ++i) values[fields[i].path] = p.field_values[i];
+    for (std::size_t i = 0; i < fields.size() && i < p.field_values.size(); ++i)
+      values[fields[i].path] = p.field_values[i];
     point["fields"] = std::move(values);
     return point;
   });
 }
 
-std::string Service::sweep_results_csv(std::int64_t id, const store::PointFilter& filter, store::Page page) {
+std::string Service::sweep_results_csv(std::int64_t id, const store::PointFilter& filter,
+                                       store::Page page) {
   found(store_.sweep(id), "sweep", id);
   return points_csv(store_.points(id, filter, page).items);
 }
@@ -207,7 +232,9 @@ Json Service::cancel_sweep(std::int64_t id) {
 }
 
 // ------------------------------------------------------------------ studies
-Json Service::study(std::int64_t id) { return study_json(found(store_.study(id), "study", id), true); }
+Json Service::study(std::int64_t id) {
+  return study_json(found(store_.study(id), "study", id), true);
+}
 
 Json Service::studies(std::optional<store::State> state, store::Page page) {
   return page_json(store_.studies(state, page), page,
@@ -223,7 +250,9 @@ Json Service::study_evaluations(std::int64_t id, std::int64_t after, std::uint64
     items.push_back(evaluation_json(e, names));
     next_after = static_cast<std::int64_t>(e.index);
   }
-  return {{"items", std::move(items)}, {"next_after", next_after}, {"evaluations", row.evaluations},
+  return {{"items", std::move(items)},
+          {"next_after", next_after},
+          {"evaluations", row.evaluations},
           {"state", std::string(store::to_string(row.state))}};
 }
 

@@ -88,14 +88,18 @@ bool settle_sweep(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs 
   return connection.changes() > 0;
 }
 
-std::uint64_t Store::queued_units() {
-  auto connection = impl_->pool.acquire();
+std::uint64_t count_queued_units(sqlite::Connection& connection) {
   // Two counter rows plus the sweeps that are not final: no count over a queue.
-  auto query = connection->prepare(
+  auto query = connection.prepare(
       "SELECT (SELECT COALESCE(SUM(queued), 0) FROM queue_totals) + "
       "(SELECT COALESCE(SUM(queued), 0) FROM sweeps WHERE state IN ('queued', 'running'))");
   query->step();
   return query->column_uint64(0);
+}
+
+std::uint64_t Store::queued_units() {
+  auto connection = impl_->pool.acquire();
+  return count_queued_units(*connection);
 }
 
 std::uint64_t Store::running_units() {

@@ -1,24 +1,31 @@
 #pragma once
 // What the Store's source files share: the pool, and helpers that run inside
 // a caller's transaction.
-#include <string>
-
+#include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "checkpointer.hpp"
 #include "connection_pool.hpp"
 #include "floatarm/server/store/store.hpp"
+#include "group_commit.hpp"
 #include "sqlite_connection.hpp"
 
 namespace floatarm::server::store {
 
 struct Store::Impl {
-  explicit Impl(std::string file) : path(std::move(file)), pool(path) {}
+  explicit Impl(std::string file) : path(std::move(file)), pool(path), writes(pool) {}
   std::string path;
   int version = 0;
   ConnectionPool pool;
+  // The hot path's writes: concurrent ones share a transaction (group_commit.hpp).
+  GroupCommit writes;
   std::unique_ptr<Checkpointer> checkpointer;  // started once the schema is current
 };
+
+// Queued jobs + queued points + queued studies, as the connection sees them.
+std::uint64_t count_queued_units(sqlite::Connection& connection);
 
 // Page values as SQLite's signed integers (a limit past INT64_MAX means "all").
 std::int64_t sql_limit(const Page& page);

@@ -1,5 +1,6 @@
 // Jobs: one scenario each, with its trajectory in a table of its own so list
 // and detail reads never load it.
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -8,62 +9,62 @@
 
 namespace floatarm::server::store {
 
-std::int64_t Store::insert_job(const std::string& spec_json) {
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  std::int64_t id = 0;
-  {
-    auto insert = connection->prepare(
-        "INSERT INTO jobs (spec_json, created_ms) VALUES (?1, ?2) RETURNING id");
+// Each write below shares its transaction with concurrent writers (group commit).
+Admission Store::admit_job(const std::string& spec_json, std::uint64_t queue_limit) {
+  return impl_->writes.run([&](sqlite::Connection& connection) {
+    Admission admission;
+    admission.queued = count_queued_units(connection);
+    if (admission.queued >= queue_limit) return admission;  // refused: nothing written
+    auto insert =
+        connection.prepare("INSERT INTO jobs (spec_json, created_ms) VALUES (?1, ?2) RETURNING id");
     insert->bind(1, spec_json).bind(2, now_ms());
     insert->step();
-    id = insert->column_int64(0);
-  }
-  transaction.commit();
-  return id;
+    admission.id = insert->column_int64(0);
+    return admission;
+  });
+}
+
+std::int64_t Store::insert_job(const std::string& spec_json) {
+  return *admit_job(spec_json, std::numeric_limits<std::uint64_t>::max()).id;
 }
 
 std::optional<JobRow> Store::claim_job(const std::string& worker) {
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  std::optional<JobRow> claimed;
-  {
+  return impl_->writes.run([&](sqlite::Connection& connection) -> std::optional<JobRow> {
     // One statement: the row chosen is the row changed, so two workers never
     // hold the same job.
-    auto claim = connection->prepare(
+    auto claim = connection.prepare(
         std::string("UPDATE jobs SET state = 'running', attempts = attempts + 1, worker = ?1, "
                     "started_ms = ?2 "
                     "WHERE id = (SELECT id FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1) "
                     "RETURNING ") +
         kJobColumns);
     claim->bind(1, worker).bind(2, now_ms());
-    if (claim->step()) claimed = read_job(*claim);
-  }
-  transaction.commit();
-  return claimed;
+    if (!claim->step()) return std::nullopt;
+    return read_job(*claim);
+  });
 }
 
 bool Store::finish_job(std::int64_t id, const std::string& worker, const JobOutcome& outcome) {
   if (outcome.state != State::Succeeded && outcome.state != State::Failed) {
     throw std::logic_error("finish_job: the outcome must be succeeded or failed");
   }
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  bool cancel_requested = false;
-  {
-    auto held = connection->prepare(
-        "SELECT cancel_requested FROM jobs WHERE id = ?1 AND state = 'running' AND worker = ?2");
-    held->bind(1, id).bind(2, worker);
-    if (!held->step()) return false;  // not ours any more: nothing changes
-    cancel_requested = held->column_int(0) != 0;
-  }
-  const TimeMs now = now_ms();
-  if (cancel_requested) {
-    auto cancel =
-        connection->prepare("UPDATE jobs SET state = 'cancelled', finished_ms = ?2 WHERE id = ?1");
-    cancel->bind(1, id).bind(2, now).run();
-  } else {
-    auto finish = connection->prepare(
+  return impl_->writes.run([&](sqlite::Connection& connection) {
+    bool cancel_requested = false;
+    {
+      auto held = connection.prepare(
+          "SELECT cancel_requested FROM jobs WHERE id = ?1 AND state = 'running' AND worker = ?2");
+      held->bind(1, id).bind(2, worker);
+      if (!held->step()) return false;  // not ours any more: nothing changes
+      cancel_requested = held->column_int(0) != 0;
+    }
+    const TimeMs now = now_ms();
+    if (cancel_requested) {
+      auto cancel =
+          connection.prepare("UPDATE jobs SET state = 'cancelled', finished_ms = ?2 WHERE id = ?1");
+      cancel->bind(1, id).bind(2, now).run();
+      return true;
+    }
+    auto finish = connection.prepare(
         "UPDATE jobs SET state = ?2, finished_ms = ?3, error = ?4, error_field = ?5, "
         "summary_json = ?6, result_json = ?7 WHERE id = ?1");
     finish->bind(1, id)
@@ -75,13 +76,12 @@ bool Store::finish_job(std::int64_t id, const std::string& worker, const JobOutc
         .bind(7, outcome.result_json)
         .run();
     if (!outcome.trajectory_json.empty()) {
-      auto trajectory = connection->prepare(
+      auto trajectory = connection.prepare(
           "INSERT OR REPLACE INTO job_trajectories (job_id, body) VALUES (?1, ?2)");
       trajectory->bind(1, id).bind(2, outcome.trajectory_json).run();
     }
-  }
-  transaction.commit();
-  return true;
+    return true;
+  });
 }
 
 std::optional<JobRow> Store::job(std::int64_t id) {
@@ -124,7 +124,8 @@ std::optional<std::string> Store::job_trajectory(std::int64_t id) {
   return query->column_text(0);
 }
 
-CancelResult cancel_unit(sqlite::Connection& connection, const std::string& table, std::int64_t id) {
+CancelResult cancel_unit(sqlite::Connection& connection, const std::string& table,
+                         std::int64_t id) {
   sqlite::Transaction transaction(connection);
   CancelResult result;
   {
@@ -139,15 +140,17 @@ CancelResult cancel_unit(sqlite::Connection& connection, const std::string& tabl
     return result;
   }
   if (result.state == State::Queued) {
-    auto cancel = connection.prepare("UPDATE " + table +
-                                     " SET state = 'cancelled', cancel_requested = 1, finished_ms = ?2 "
-                                     "WHERE id = ?1");
+    auto cancel =
+        connection.prepare("UPDATE " + table +
+                           " SET state = 'cancelled', cancel_requested = 1, finished_ms = ?2 "
+                           "WHERE id = ?1");
     cancel->bind(1, id).bind(2, now_ms()).run();
     result.state = State::Cancelled;
   } else {
     // Running: a job's finish_job ends it cancelled; a study polls
     // study_cancel_requested between evaluations.
-    auto request = connection.prepare("UPDATE " + table + " SET cancel_requested = 1 WHERE id = ?1");
+    auto request =
+        connection.prepare("UPDATE " + table + " SET cancel_requested = 1 WHERE id = ?1");
     request->bind(1, id).run();
   }
   transaction.commit();

@@ -54,34 +54,35 @@ std::vector<std::int64_t> Store::sweeps_with_queued_points() {
   return ids;
 }
 
+// Claims and results share their transaction with concurrent writers (group commit).
 std::optional<PointRow> Store::claim_point(std::int64_t sweep_id, const std::string& worker) {
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  const TimeMs now = now_ms();
-  std::optional<PointRow> claimed;
-  {
-    // One statement, one index seek on (sweep_id, state, point_index).
-    auto claim = connection->prepare(
-        std::string("UPDATE sweep_points SET state = 'running', attempts = attempts + 1, "
-                    "worker = ?2, started_ms = ?3 "
-                    "WHERE rowid = (SELECT rowid FROM sweep_points WHERE sweep_id = ?1 "
-                    "AND state = 'queued' ORDER BY point_index LIMIT 1) RETURNING ") +
-        kPointColumns);
-    claim->bind(1, sweep_id).bind(2, worker).bind(3, now);
-    if (claim->step()) claimed = read_point(*claim);
-  }
-  if (!claimed) return std::nullopt;  // nothing written: the rollback is free
-  CountDelta delta;
-  delta.add(State::Queued, -1);
-  delta.add(State::Running, 1);
-  apply_counts(*connection, sweep_id, delta);
-  {
-    auto start = connection->prepare(
-        "UPDATE sweeps SET state = 'running', started_ms = ?2 WHERE id = ?1 AND state = 'queued'");
-    start->bind(1, sweep_id).bind(2, now).run();
-  }
-  transaction.commit();
-  return claimed;
+  return impl_->writes.run([&](sqlite::Connection& connection) -> std::optional<PointRow> {
+    const TimeMs now = now_ms();
+    std::optional<PointRow> claimed;
+    {
+      // One statement, one index seek on (sweep_id, state, point_index).
+      auto claim = connection.prepare(
+          std::string("UPDATE sweep_points SET state = 'running', attempts = attempts + 1, "
+                      "worker = ?2, started_ms = ?3 "
+                      "WHERE rowid = (SELECT rowid FROM sweep_points WHERE sweep_id = ?1 "
+                      "AND state = 'queued' ORDER BY point_index LIMIT 1) RETURNING ") +
+          kPointColumns);
+      claim->bind(1, sweep_id).bind(2, worker).bind(3, now);
+      if (claim->step()) claimed = read_point(*claim);
+    }
+    if (!claimed) return std::nullopt;  // nothing written
+    CountDelta delta;
+    delta.add(State::Queued, -1);
+    delta.add(State::Running, 1);
+    apply_counts(connection, sweep_id, delta);
+    {
+      auto start = connection.prepare(
+          "UPDATE sweeps SET state = 'running', started_ms = ?2 WHERE id = ?1 AND state = "
+          "'queued'");
+      start->bind(1, sweep_id).bind(2, now).run();
+    }
+    return claimed;
+  });
 }
 
 std::uint64_t Store::finish_points(std::int64_t sweep_id, const std::string& worker,
@@ -91,50 +92,49 @@ std::uint64_t Store::finish_points(std::int64_t sweep_id, const std::string& wor
       throw std::logic_error("finish_points: an outcome must be succeeded or failed");
     }
   }
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  const TimeMs now = now_ms();
-  CountDelta delta;
-  {
-    // Only a point running under this worker changes: a late or repeated
-    // result is dropped.
-    auto finish = connection->prepare(
-        "UPDATE sweep_points SET state = ?4, finished_ms = ?5, error = ?6, error_field = ?7, "
-        "termination = ?8, final_error_m = ?9, errors_cm_json = ?10, movements_json = ?11, "
-        "servos = ?12, num_updates = ?13, energy_j = ?14, wall_time_s = ?15, cached = ?16 "
-        "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
-    for (const PointOutcome& outcome : outcomes) {
-      const PointSummary& summary = outcome.summary;
-      finish->bind(1, sweep_id)
-          .bind(2, outcome.index)
-          .bind(3, worker)
-          .bind(4, to_string(outcome.state))
-          .bind(5, now)
-          .bind(6, outcome.error)
-          .bind(7, outcome.error_field)
-          .bind(8, summary.termination)
-          .bind(9, summary.final_error_m)
-          .bind(10, summary.errors_cm_json)
-          .bind(11, summary.movements_json)
-          .bind(12, summary.servos)
-          .bind(13, summary.num_updates)
-          .bind(14, summary.energy_J)
-          .bind(15, summary.wall_time_s)
-          .bind(16, summary.cached ? 1 : 0)
-          .run();
-      if (connection->changes() > 0) {
-        delta.add(State::Running, -1);
-        delta.add(outcome.state, 1);
+  return impl_->writes.run([&](sqlite::Connection& connection) -> std::uint64_t {
+    const TimeMs now = now_ms();
+    CountDelta delta;
+    {
+      // Only a point running under this worker changes: a late or repeated
+      // result is dropped.
+      auto finish = connection.prepare(
+          "UPDATE sweep_points SET state = ?4, finished_ms = ?5, error = ?6, error_field = ?7, "
+          "termination = ?8, final_error_m = ?9, errors_cm_json = ?10, movements_json = ?11, "
+          "servos = ?12, num_updates = ?13, energy_j = ?14, wall_time_s = ?15, cached = ?16 "
+          "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
+      for (const PointOutcome& outcome : outcomes) {
+        const PointSummary& summary = outcome.summary;
+        finish->bind(1, sweep_id)
+            .bind(2, outcome.index)
+            .bind(3, worker)
+            .bind(4, to_string(outcome.state))
+            .bind(5, now)
+            .bind(6, outcome.error)
+            .bind(7, outcome.error_field)
+            .bind(8, summary.termination)
+            .bind(9, summary.final_error_m)
+            .bind(10, summary.errors_cm_json)
+            .bind(11, summary.movements_json)
+            .bind(12, summary.servos)
+            .bind(13, summary.num_updates)
+            .bind(14, summary.energy_J)
+            .bind(15, summary.wall_time_s)
+            .bind(16, summary.cached ? 1 : 0)
+            .run();
+        if (connection.changes() > 0) {
+          delta.add(State::Running, -1);
+          delta.add(outcome.state, 1);
+        }
+        finish->reset();
       }
-      finish->reset();
     }
-  }
-  const auto changed = static_cast<std::uint64_t>(-delta.running);
-  if (changed == 0) return 0;
-  apply_counts(*connection, sweep_id, delta);
-  settle_sweep(*connection, sweep_id, now);
-  transaction.commit();
-  return changed;
+    const auto changed = static_cast<std::uint64_t>(-delta.running);
+    if (changed == 0) return 0;
+    apply_counts(connection, sweep_id, delta);
+    settle_sweep(connection, sweep_id, now);
+    return changed;
+  });
 }
 
 CancelResult Store::cancel_sweep(std::int64_t id) {

@@ -8,7 +8,11 @@
 // Threads: a Store is safe to use from any number of threads at once. Each
 // calling thread is given its own connection from a pool; the file is in WAL
 // mode (readers never wait for the writer) with a busy timeout, and every
-// write is one IMMEDIATE transaction, so a write either happens whole or not.
+// write happens whole or not at all, inside an IMMEDIATE transaction. The
+// frequent small writes (submitting a job, claiming and finishing jobs and
+// points) are group-committed: the store's writer thread puts the ones that
+// arrive together into one transaction, each in its own savepoint, and each
+// call returns once its transaction is committed (src/group_commit.hpp).
 //
 // States: queued -> running -> succeeded | failed | cancelled. A claim is one
 // atomic UPDATE ... RETURNING, so two workers never hold the same row. Results
@@ -51,13 +55,13 @@ struct JobRow {
   State state = State::Queued;
   std::string spec_json;
   TimeMs created_ms = 0, started_ms = 0, finished_ms = 0;
-  int attempts = 0;         // claims so far
-  std::string worker;       // who holds or last held it ("" before the first claim)
+  int attempts = 0;    // claims so far
+  std::string worker;  // who holds or last held it ("" before the first claim)
   bool cancel_requested = false;
-  std::string error;        // failed: why
-  std::string error_field;  // failed with a SpecError: its field
-  std::string summary_json; // succeeded: short summary (list views); "" otherwise
-  std::string result_json;  // succeeded: the full result without trajectory
+  std::string error;         // failed: why
+  std::string error_field;   // failed with a SpecError: its field
+  std::string summary_json;  // succeeded: short summary (list views); "" otherwise
+  std::string result_json;   // succeeded: the full result without trajectory
 };
 
 struct JobOutcome {
@@ -94,10 +98,10 @@ struct NewPoint {
 // The summary of a finished point: enough to rebuild the study layer's
 // aggregates (errors after each movement, termination, indices).
 struct PointSummary {
-  std::string termination;      // core::to_string(Termination), "" when failed
-  double final_error_m = 0.0;   // may be NaN/inf (stored as NULL, read back as NaN)
-  std::string errors_cm_json;   // JSON array: error after each movement, cm (NaN -> null)
-  std::string movements_json;   // JSON array of per-movement details the aggregates need
+  std::string termination;     // core::to_string(Termination), "" when failed
+  double final_error_m = 0.0;  // may be NaN/inf (stored as NULL, read back as NaN)
+  std::string errors_cm_json;  // JSON array: error after each movement, cm (NaN -> null)
+  std::string movements_json;  // JSON array of per-movement details the aggregates need
   int servos = 0;
   int num_updates = 0;
   double energy_J = 0.0;
@@ -141,11 +145,11 @@ struct StudyRow {
   int attempts = 0;
   std::string worker;
   bool cancel_requested = false;
-  std::uint64_t evaluations = 0;       // rows in its evaluation table
-  std::uint64_t maxeval = 0;           // from the spec, for progress
+  std::uint64_t evaluations = 0;  // rows in its evaluation table
+  std::uint64_t maxeval = 0;      // from the spec, for progress
   std::optional<double> best_objective;
-  std::string best_json;               // the best evaluation so far, "" = none
-  std::string result_json;             // once finished
+  std::string best_json;    // the best evaluation so far, "" = none
+  std::string result_json;  // once finished
   std::string error, error_field;
 };
 
@@ -171,6 +175,11 @@ struct RecoveryReport {
   std::uint64_t jobs_requeued = 0, jobs_abandoned = 0;
   std::uint64_t points_requeued = 0, points_abandoned = 0;
   std::uint64_t studies_requeued = 0, studies_abandoned = 0;
+};
+
+struct Admission {
+  std::optional<std::int64_t> id;  // empty: refused, the queue is full
+  std::uint64_t queued = 0;        // units queued when it was decided
 };
 
 struct CancelResult {
@@ -202,6 +211,10 @@ class Store {
 
   // -- jobs
   std::int64_t insert_job(const std::string& spec_json);
+  // As insert_job, unless `queue_limit` units are queued already: counted in
+  // the same transaction, so concurrent submissions cannot pass the limit
+  // together. Refused: nothing is written and the id is empty.
+  Admission admit_job(const std::string& spec_json, std::uint64_t queue_limit);
   std::optional<JobRow> claim_job(const std::string& worker);  // oldest queued, FIFO
   // False (nothing changed) unless the job is running under `worker`. A job
   // whose cancel was requested ends cancelled, its outcome dropped.
@@ -223,7 +236,8 @@ class Store {
                               const std::vector<PointOutcome>& outcomes);
   std::optional<SweepRow> sweep(std::int64_t id);
   PageOf<SweepRow> sweeps(std::optional<State> state, Page page);  // newest first
-  PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter, Page page);  // index order
+  PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter,
+                          Page page);                            // index order
   std::vector<PointRow> finished_points(std::int64_t sweep_id);  // succeeded + failed, index order
   CancelResult cancel_sweep(std::int64_t id);
 
