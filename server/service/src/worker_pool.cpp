@@ -38,6 +38,8 @@ WorkerPool::WorkerPool(store::Store& store, const ServiceLimits& limits, SweepGr
 WorkerPool::~WorkerPool() { stop(); }
 
 void WorkerPool::start(unsigned workers) {
+  // Counted first: a worker's rotation reads the count while the others start.
+  worker_count_.store(workers);
   for (unsigned k = 0; k < workers; ++k) threads_.emplace_back([this, k] { worker_loop(k + 1); });
 }
 
@@ -62,6 +64,7 @@ void WorkerPool::stop() {
   }
   for (std::thread& t : threads_) t.join();
   threads_.clear();
+  worker_count_.store(0);
 }
 
 void WorkerPool::cancel_study(std::int64_t study_id) {

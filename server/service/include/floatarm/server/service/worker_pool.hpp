@@ -42,7 +42,8 @@ class WorkerPool {
 
   // A user's cancel of a running study (its row already says so).
   void cancel_study(std::int64_t study_id);
-  unsigned workers() const { return static_cast<unsigned>(threads_.size()); }
+  // Threads started (0 before start and after stop); safe from any thread.
+  unsigned workers() const { return worker_count_.load(); }
 
  private:
   // A queue in the rotation: (0, 0) jobs, (1, sweep id) a sweep, (2, 0) studies.
@@ -58,7 +59,8 @@ class WorkerPool {
   store::Store& store_;
   const ServiceLimits& limits_;
   SweepGrids& grids_;
-  std::vector<std::thread> threads_;
+  std::vector<std::thread> threads_;  // touched by start() and stop() only
+  std::atomic<unsigned> worker_count_{0};
 
   std::mutex wake_mutex_;
   std::condition_variable wake_;
