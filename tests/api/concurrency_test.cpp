@@ -81,8 +81,8 @@ TEST_F(Concurrency, SixteenClientsSubmitAndPoll) {
   }
   EXPECT_EQ(ids.size(), outcomes.size());
   // Deterministic: one result per scenario, whichever worker ran it.
-  EXPECT_EQ(results[0].size(), 1u);
-  EXPECT_EQ(results[1].size(), 1u);
+  ASSERT_EQ(results[0].size(), 1u);
+  ASSERT_EQ(results[1].size(), 1u);
   EXPECT_NE(*results[0].begin(), *results[1].begin());
 
   // The store holds exactly these jobs.
