@@ -3,6 +3,9 @@
 
 #include <pthread.h>
 #include <signal.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -39,7 +42,24 @@ std::string default_web_root() {
   return std::filesystem::is_directory(root) ? root.string() : std::string();
 }
 
+// glibc hands freed memory back to the kernel as soon as the top of a
+// thread's heap passes 128 KiB free (madvise, then page faults when it is
+// used again), and serves blocks over 128 KiB–32 MiB by mmap/munmap. Every
+// request and every job allocates and frees about that much, so the server
+// paid a madvise (a TLB shootdown across cores) per request: strace counted
+// 1.1 per submission. Keeping up to 16 MiB free per heap and mapping only
+// blocks over 4 MiB removed them: 32-client p99 15 -> 9.3 ms, throughput +16 %
+// (docs/benchmarks.md, "HTTP API"). The cost is at most 16 MiB of retained
+// free memory per malloc arena (glibc makes up to 8 per core).
+void keep_freed_memory_for_reuse() {
+#ifdef __GLIBC__
+  mallopt(M_TRIM_THRESHOLD, 16 << 20);
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+#endif
+}
+
 int run(const ParsedArguments& args) {
+  keep_freed_memory_for_reuse();
   service::ServiceLimits limits;
   limits.workers = static_cast<unsigned>(parse_count(args, "--workers", 0, 0, 256));
   limits.queue_limit = parse_count(args, "--queue-limit", limits.queue_limit, 1, 100'000'000);
