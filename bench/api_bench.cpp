@@ -10,10 +10,16 @@
 // 10 ms.
 //
 // Two client styles: a new connection per request (httplib's default) and
-// keep-alive connections. The submitted jobs run on the server's workers
-// meanwhile (a 5 s movement, about 1 ms each), as they would in use.
+// keep-alive connections, opened before the clock starts. The submitted jobs
+// run on the server's workers meanwhile (a 5 s movement, about 1 ms each), as
+// they would in use; each benchmark starts once every server has run the jobs
+// of the previous ones, and its 4 iterations follow each other without a pause.
 //
-// Options after the benchmark's own: --api_bench_jobs_per_client=N (default 25).
+// Options after the benchmark's own: --api_bench_jobs_per_client=N (default
+// 100); --api_bench_reference=PATH, another `floatarm` binary (for example the
+// previous commit's) run through the same benchmarks right after each one of
+// the built binary, so the summary gives their ratio from the same minutes of
+// a shared machine.
 
 #include <benchmark/benchmark.h>
 
@@ -42,20 +48,49 @@ using apitest::TempDir;
 
 constexpr int kClients = 32;  // the issue's figure; a 1-client run gives the uncontended latency
 constexpr double kTargetP99Ms = 10.0;
-int jobs_per_client = 25;
+int jobs_per_client = 100;
 
 constexpr const char* kJob = R"({"movement_time_s": 5, "servoing": {"max_servos": 0}})";
 
+std::string reference_binary;  // empty: the built binary only
+
 struct Server {
   TempDir dir{"floatarm_api_bench"};
-  ServerProcess process{FLOATARM_CLI_PATH, dir / "floatarm.db", ServerOptions{}};
-  Server() { process.start(); }
+  ServerProcess process;
+  explicit Server(const std::string& binary)
+      : process(binary, dir / "floatarm.db", ServerOptions{}) {
+    process.start();
+  }
   ~Server() { process.stop(); }
 };
 
-Server& server() {
-  static Server instance;
-  return instance;
+std::map<std::string, std::unique_ptr<Server>>& servers() {
+  static std::map<std::string, std::unique_ptr<Server>> instances;
+  return instances;
+}
+
+// Waits (at most 5 min) until the server's workers have run every job
+// submitted so far, so that no benchmark starts against another one's backlog.
+void wait_until_idle(Server& s) {
+  Api api(s.process.host(), s.process.port());
+  const auto deadline = Clock::now() + std::chrono::minutes(5);
+  while (Clock::now() < deadline) {
+    const Reply health = api.get("/api/v1/health");
+    if (health.status == 200) {
+      const auto queue = health.json().at("queue");
+      if (queue.at("queued") == 0 && queue.at("running") == 0) return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+// One server per binary, started on first use and kept for all benchmarks;
+// every server is idle when this returns.
+Server& server(const std::string& binary) {
+  auto& slot = servers()[binary];
+  if (!slot) slot = std::make_unique<Server>(binary);
+  for (auto& [path, other] : servers()) wait_until_idle(*other);
+  return *slot;
 }
 
 double percentile(std::vector<double> v, double p) {  // numpy's default (linear)
@@ -82,8 +117,13 @@ std::map<std::string, Totals>& totals() {
   return t;
 }
 
-void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
-  Server& s = server();
+std::string style_name(int clients_count, bool keep_alive) {
+  return std::to_string(clients_count) + (clients_count == 1 ? " client, " : " clients, ") +
+         (keep_alive ? "keep-alive" : "connection per request");
+}
+
+void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive, bool reference) {
+  Server& s = server(reference ? reference_binary : std::string(FLOATARM_CLI_PATH));
   std::vector<double> all;
   long long refused = 0;
   double wall = 0;
@@ -101,8 +141,12 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
         client.set_tcp_nodelay(true);  // as curl and browsers do: no Nagle wait on the body
         client.set_connection_timeout(5, 0);
         client.set_read_timeout(30, 0);
+        // A keep-alive client opens its connection before the clock starts,
+        // as a session would once; the connection-per-request style pays
+        // the connect on every submission, timed.
+        if (keep_alive) client.Get("/api/v1/health");
         ready.fetch_add(1);
-        while (!go.load()) std::this_thread::yield();
+        go.wait(false);  // blocked, not spinning: the 2 cores stay with the server
         for (int j = 0; j < jobs_per_client; ++j) {
           const auto t0 = Clock::now();
           const httplib::Result r = client.Post("/api/v1/jobs", kJob, "application/json");
@@ -110,8 +154,8 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
           if (r && r->status == 202) {
             latencies[static_cast<std::size_t>(c)].push_back(ms);
           } else {  // by status, or by httplib's error when there was no response
-            ++failures[static_cast<std::size_t>(c)][r ? std::to_string(r->status)
-                                                       : httplib::to_string(r.error())];
+            ++failures[static_cast<std::size_t>(c)]
+                      [r ? std::to_string(r->status) : httplib::to_string(r.error())];
           }
         }
       });
@@ -119,6 +163,7 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
     while (ready.load() < clients_count) std::this_thread::yield();
     const auto start = Clock::now();
     go.store(true);
+    go.notify_all();
     for (std::thread& t : clients) t.join();
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     state.SetIterationTime(seconds);
@@ -141,8 +186,7 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
   state.counters["p99_ms"] = benchmark::Counter(percentile(all, 0.99));
   state.counters["max_ms"] = benchmark::Counter(percentile(all, 1.0));
   state.counters["refused"] = benchmark::Counter(static_cast<double>(refused));
-  Totals& t = totals()[std::to_string(clients_count) + (clients_count == 1 ? " client, " : " clients, ") +
-                       (keep_alive ? "keep-alive" : "connection per request")];
+  Totals& t = totals()[style_name(clients_count, keep_alive) + (reference ? ", reference" : "")];
   t.latencies_ms.insert(t.latencies_ms.end(), all.begin(), all.end());
   t.wall_s += wall;
   t.submitted += static_cast<long long>(all.size());
@@ -150,7 +194,8 @@ void submit_jobs(benchmark::State& state, int clients_count, bool keep_alive) {
 }
 
 void print_summary(std::FILE* out) {
-  std::fprintf(out, "\nSummary (%d jobs per client per iteration, 2 workers; target for %d clients)\n",
+  std::fprintf(out,
+               "\nSummary (%d jobs per client per iteration, 2 workers; target for %d clients)\n",
                jobs_per_client, kClients);
   for (const auto& [name, t] : totals()) {
     const double p99 = percentile(t.latencies_ms, 0.99);
@@ -160,6 +205,18 @@ void print_summary(std::FILE* out) {
                  name.c_str(), t.submitted, t.refused, static_cast<double>(t.submitted) / t.wall_s,
                  percentile(t.latencies_ms, 0.5), p99, percentile(t.latencies_ms, 1.0),
                  kTargetP99Ms, p99 < kTargetP99Ms ? "met" : "MISSED");
+  }
+  for (const auto& [name, t] : totals()) {
+    const auto reference = totals().find(name + ", reference");
+    if (reference == totals().end()) continue;
+    const Totals& r = reference->second;
+    std::fprintf(out,
+                 "  %-36s throughput x%.2f, median x%.2f, p99 x%.2f faster than the reference\n",
+                 name.c_str(),
+                 (static_cast<double>(t.submitted) / t.wall_s) /
+                     (static_cast<double>(r.submitted) / r.wall_s),
+                 percentile(r.latencies_ms, 0.5) / percentile(t.latencies_ms, 0.5),
+                 percentile(r.latencies_ms, 0.99) / percentile(t.latencies_ms, 0.99));
   }
   for (const auto& [why, count] : failure_kinds()) {
     std::fprintf(out, "  not accepted: %lld x %s\n", count, why.c_str());
@@ -174,8 +231,11 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string arg = argv[i];
     const std::string prefix = "--api_bench_jobs_per_client=";
+    const std::string reference = "--api_bench_reference=";
     if (arg.rfind(prefix, 0) == 0) {
       floatarm::bench::jobs_per_client = std::max(1, std::atoi(arg.c_str() + prefix.size()));
+    } else if (arg.rfind(reference, 0) == 0) {
+      floatarm::bench::reference_binary = arg.substr(reference.size());
     } else {
       args.push_back(argv[i]);
     }
@@ -186,11 +246,15 @@ int main(int argc, char** argv) {
   std::FILE* summary = floatarm::bench::summary_stream(count, args.data());
   benchmark::Initialize(&count, args.data());
   if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
-  const auto add = [](const char* name, int clients, bool keep_alive) {
-    benchmark::RegisterBenchmark(name, floatarm::bench::submit_jobs, clients, keep_alive)
-        ->UseManualTime()
-        ->Unit(benchmark::kMillisecond)
-        ->Iterations(4);
+  const auto add = [](const std::string& name, int clients, bool keep_alive) {
+    for (const bool reference : {false, true}) {
+      if (reference && floatarm::bench::reference_binary.empty()) continue;
+      benchmark::RegisterBenchmark((name + (reference ? "_Reference" : "")).c_str(),
+                                   floatarm::bench::submit_jobs, clients, keep_alive, reference)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(4);
+    }
   };
   add("BM_SubmitJobs1Client_KeepAlive", 1, true);
   add("BM_SubmitJobs32Clients_ConnectionPerRequest", floatarm::bench::kClients, false);

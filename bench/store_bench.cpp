@@ -4,6 +4,7 @@
 // - points(): one page of 100 plus the filtered total over a sweep of
 //   100 000 stored points, by filter; target < 20 ms per query;
 // - queued_units() (on every submission); target < 1 ms;
+// - insert_job from 1, 8 and 32 threads (group commit);
 // - insert_sweep of 100 000 points (every point a row before the 202).
 // Files live in a fresh folder under the system temporary directory, removed
 // at exit. Wall-clock time (the work is SQLite's I/O as much as CPU).
@@ -245,6 +246,24 @@ void BM_QueuedUnits(benchmark::State& state) {
   state.counters["queued"] = static_cast<double>(queued);
 }
 BENCHMARK(BM_QueuedUnits)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------- insert_job
+// Job submissions from 1, 8 and 32 threads at once, each row a 1.7 KB spec as
+// the API stores it. Concurrent submissions share a transaction (group
+// commit, server/store/src/group_commit.hpp); jobs_per_s is the rate of all
+// threads together.
+Store& jobs_store() {
+  static Store store(folder().file("jobs.db"));
+  return store;
+}
+void BM_InsertJob(benchmark::State& state) {
+  Store& store = jobs_store();
+  const std::string spec(1744, 'x');
+  for (auto _ : state) benchmark::DoNotOptimize(store.insert_job(spec));
+  state.counters["jobs_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_InsertJob)->Threads(1)->Threads(8)->Threads(32)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // ---------------------------------------------------------------- insert_sweep
 void BM_InsertSweep100k(benchmark::State& state) {
