@@ -21,8 +21,12 @@ echo "== release tests"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== sanitizer build (address,undefined)"
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOATARM_WERROR=ON \
-  -DFLOATARM_SANITIZE=address,undefined -DFLOATARM_BUILD_BENCH=OFF -DFLOATARM_BROWSER_TESTS=OFF > /dev/null
+# -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of
+# RelWithDebInfo's -O2 -g: the build takes about half as long (a codec file:
+# 18 s -> 10 s), the tests a little longer.
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+  -DFLOATARM_WERROR=ON -DFLOATARM_SANITIZE=address,undefined -DFLOATARM_BUILD_BENCH=OFF \
+  -DFLOATARM_BROWSER_TESTS=OFF > /dev/null
 cmake --build build-sanitize -j"$jobs"
 echo "== sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
