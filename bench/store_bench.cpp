@@ -3,7 +3,7 @@
 //   (claims are made first, outside the timing); target >= 50 000 rows/s;
 // - points(): one page of 100 plus the filtered total over a sweep of
 //   100 000 stored points, by filter; target < 20 ms per query;
-// - queued_units() (on every submission); target < 1 ms;
+// - queued_units() (the queue limit, counted on every submission); target < 1 ms;
 // - insert_job from 1, 8 and 32 threads (group commit);
 // - insert_sweep of 100 000 points (every point a row before the 202).
 // Files live in a fresh folder under the system temporary directory, removed
@@ -237,7 +237,8 @@ BENCHMARK(BM_PointsQuery_AllFilters)->UseRealTime()->Unit(benchmark::kMillisecon
 BENCHMARK(BM_PointsQuery_NoMatch)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------- queued_units()
-// Runs on every submission (the queue limit): on the 100 000-point sweep,
+// The queue limit, counted on every submission (for a job inside its insert
+// transaction, see BM_InsertJob): on the 100 000-point sweep,
 // 40 000 of its points still queued.
 void BM_QueuedUnits(benchmark::State& state) {
   auto& q = query_sweep();
