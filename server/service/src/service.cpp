@@ -71,6 +71,13 @@ void check_cancel(const store::CancelResult& result, const std::string& kind, st
 
 unsigned resolve_workers(unsigned workers) { return study::resolve_threads(workers); }
 
+[[noreturn]] void queue_full(std::uint64_t queued, std::uint64_t units, std::uint64_t limit) {
+  throw ServiceError(ErrorKind::QueueFull,
+                     "the queue holds " + std::to_string(queued) + " units; " +
+                         std::to_string(units) + " more would pass its limit of " +
+                         std::to_string(limit) + ": retry when it has drained");
+}
+
 }  // namespace
 
 Service::Service(store::Store& store, ServiceLimits limits)
@@ -87,17 +94,6 @@ store::RecoveryReport Service::start() {
 }
 
 void Service::stop() { pool_.stop(); }
-
-namespace {
-
-[[noreturn]] void queue_full(std::uint64_t queued, std::uint64_t units, std::uint64_t limit) {
-  throw ServiceError(ErrorKind::QueueFull,
-                     "the queue holds " + std::to_string(queued) + " units; " +
-                         std::to_string(units) + " more would pass its limit of " +
-                         std::to_string(limit) + ": retry when it has drained");
-}
-
-}  // namespace
 
 void Service::check_queue_room(std::uint64_t units) {
   const std::uint64_t queued = store_.queued_units();
