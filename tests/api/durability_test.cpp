@@ -46,6 +46,28 @@ std::vector<Json> all_results(Api& http, const std::string& url, int total) {
 
 class Durability : public ApiTest {
  protected:
+  // durable_sweep(), submitted and running: some, not all, of its points done.
+  struct RunningSweep {
+    Json doc;
+    int total = 0;
+    std::string url;
+    Json before;  // the sweep when a tenth of its points were done
+  };
+  // Fails (fatally) when the submission is refused or no tenth is done within 60 s.
+  void start_sweep_until_a_tenth_is_done(Api& http, RunningSweep& sweep) {
+    sweep.doc = durable_sweep();
+    Json accepted = submit(http, "/api/v1/sweeps", sweep.doc.dump());
+    ASSERT_TRUE(accepted.contains("id"));
+    sweep.total = accepted["total_points"].get<int>();
+    sweep.url = url_of("sweeps", accepted["id"]);
+    const int total = sweep.total;
+    auto [before, some] = poll_until(
+        [&] { return http.get(sweep.url).json(); },
+        [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
+    ASSERT_TRUE(some) << before.dump();
+    sweep.before = before;
+  }
+
   // The points of a finished sweep: each index 0..N-1 exactly once, all
   // succeeded, each equal to the CLI's run of the same document. Returns the
   // attempts per index.
@@ -95,18 +117,14 @@ class Durability : public ApiTest {
 TEST_F(Durability, KillNineDuringASweepLosesAndDuplicatesNothing) {
   start_server();
   Api http = api();
-  const Json doc = durable_sweep();
-  Json accepted = submit(http, "/api/v1/sweeps", doc.dump());
-  ASSERT_TRUE(accepted.contains("id"));
-  const int total = accepted["total_points"].get<int>();
-  ASSERT_GE(total, 150);
-  const std::string url = url_of("sweeps", accepted["id"]);
-
   // Some, not all, points done.
-  auto [before, some] = poll_until(
-      [&] { return http.get(url).json(); },
-      [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
-  ASSERT_TRUE(some) << before.dump();
+  RunningSweep started;
+  ASSERT_NO_FATAL_FAILURE(start_sweep_until_a_tenth_is_done(http, started));
+  const Json& doc = started.doc;
+  const int total = started.total;
+  ASSERT_GE(total, 150);
+  const std::string& url = started.url;
+  Json& before = started.before;
   Json running = http.get(url + "/results?state=running").json();
   server().kill9();
   ASSERT_LT(done_of(before), total) << "the sweep finished before the kill: make it larger";
@@ -149,15 +167,11 @@ TEST_F(Durability, KillNineDuringASweepLosesAndDuplicatesNothing) {
 TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
   start_server();
   Api http = api();
-  const Json doc = durable_sweep();
-  Json accepted = submit(http, "/api/v1/sweeps", doc.dump());
-  ASSERT_TRUE(accepted.contains("id"));
-  const int total = accepted["total_points"].get<int>();
-  const std::string url = url_of("sweeps", accepted["id"]);
-  auto [before, some] = poll_until(
-      [&] { return http.get(url).json(); },
-      [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
-  ASSERT_TRUE(some) << before.dump();
+  RunningSweep started;
+  ASSERT_NO_FATAL_FAILURE(start_sweep_until_a_tenth_is_done(http, started));
+  const Json& doc = started.doc;
+  const int total = started.total;
+  const std::string& url = started.url;
   // Jobs queued behind the sweep must survive the restart too.
   std::vector<Json> jobs;
   for (int i = 0; i < 3; ++i) jobs.push_back(submit(http, "/api/v1/jobs", kQuickScenario));
@@ -194,15 +208,11 @@ TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
 TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
   start_server(ServerOptions::with({"--max-attempts", "1"}));
   Api http = api();
-  const Json doc = durable_sweep();
-  Json accepted = submit(http, "/api/v1/sweeps", doc.dump());
-  ASSERT_TRUE(accepted.contains("id"));
-  const int total = accepted["total_points"].get<int>();
-  const std::string url = url_of("sweeps", accepted["id"]);
-  auto [before, some] = poll_until(
-      [&] { return http.get(url).json(); },
-      [&](Json& s) { return s.contains("counts") && done_of(s) >= total / 10; }, 60s, 5ms);
-  ASSERT_TRUE(some) << before.dump();
+  RunningSweep started;
+  ASSERT_NO_FATAL_FAILURE(start_sweep_until_a_tenth_is_done(http, started));
+  const int total = started.total;
+  const std::string& url = started.url;
+  Json& before = started.before;
   server().kill9();
   ASSERT_LT(done_of(before), total) << "the sweep finished before the kill";
 
