@@ -205,7 +205,7 @@ std::vector<CoefficientSpec> resolve_coefficients(const std::vector<CoefficientS
       point_count(copy);
     } catch (const SpecError& e) {
       throw SpecError("coefficients",
-                      std::string("the start values make a sweep invalid: ") + e.what());
+                      std::string("the start values make a sweep invalid: ") + e.what(), e.kind());
     }
   }
   return out;

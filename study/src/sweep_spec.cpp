@@ -153,8 +153,10 @@ std::uint64_t point_count(const SweepSpec& spec) {
     }
   }
   if (n > spec.max_points) {
-    throw SpecError("axes", count_text(n) + " points exceed the limit of " +
-                                std::to_string(spec.max_points) + " (max_points)");
+    throw SpecError("axes",
+                    count_text(n) + " points exceed the limit of " +
+                        std::to_string(spec.max_points) + " (max_points)",
+                    SpecError::Kind::OverLimit);
   }
   return n;
 }

@@ -28,6 +28,16 @@ std::string field_of(const SweepSpec& spec) {
   return "";
 }
 
+SpecError::Kind kind_of(const SweepSpec& spec) {
+  try {
+    SweepGrid grid(spec);
+  } catch (const SpecError& e) {
+    return e.kind();
+  }
+  ADD_FAILURE() << "the sweep was accepted";
+  return SpecError::Kind::Invalid;
+}
+
 std::string message_of(const SweepSpec& spec) {
   try {
     SweepGrid grid(spec);
@@ -233,6 +243,24 @@ TEST(SweepGrid, AnOversizedSweepIsRefusedBeforeAnythingIsBuilt) {
   EXPECT_EQ(message_of(small), "axes: 25 points exceed the limit of 24 (max_points)");
   small.max_points = 25;
   EXPECT_EQ(point_count(small), 25u);
+}
+
+TEST(SweepGrid, APointLimitRefusalIsTypedAndKeepsItsKindWhenPrefixed) {
+  SweepSpec over;
+  over.axes.targets = TargetGrid{};
+  over.max_points = 24;
+  EXPECT_EQ(kind_of(over), SpecError::Kind::OverLimit);
+  try {
+    point_count(over);
+    ADD_FAILURE() << "the sweep was accepted";
+  } catch (const SpecError& e) {
+    const SpecError prefixed = e.prefixed("training");
+    EXPECT_EQ(prefixed.field(), "training.axes");
+    EXPECT_EQ(prefixed.kind(), SpecError::Kind::OverLimit);
+  }
+  SweepSpec invalid;
+  invalid.max_points = 0;
+  EXPECT_EQ(kind_of(invalid), SpecError::Kind::Invalid);
 }
 
 TEST(SweepGrid, ExpansionIsDeterministic) {

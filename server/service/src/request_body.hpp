@@ -1,6 +1,6 @@
 #pragma once
 // A request body read with the CLI's codec: text that is not JSON is
-// Malformed, a refused value is Invalid with the codec's field path.
+// Malformed, a refused value is Invalid (or TooLarge) with the codec's field path.
 
 #include <string_view>
 
@@ -22,21 +22,19 @@ inline codec::Json parse_body(std::string_view body) {
   }
 }
 
-// Runs `decode` on the parsed body; a SpecError becomes `kind_of(error)`.
-template <class Decode, class KindOf>
-auto decode_body(std::string_view body, Decode&& decode, KindOf&& kind_of) {
+// Runs `decode` on the parsed body. A refused value is Invalid, or TooLarge
+// when it is over a limit the request set itself (a sweep's max_points).
+template <class Decode>
+auto decode_body(std::string_view body, Decode&& decode) {
   const codec::Json document = parse_body(body);
   try {
     return decode(document);
   } catch (const core::SpecError& e) {
+    const ErrorKind kind =
+        e.kind() == core::SpecError::Kind::OverLimit ? ErrorKind::TooLarge : ErrorKind::Invalid;
     // An error about the document itself (not an object) has no field path.
-    throw ServiceError(kind_of(e), e.field().empty() ? "the body " + e.message() : e.what(), e.field());
+    throw ServiceError(kind, e.field().empty() ? "the body " + e.message() : e.what(), e.field());
   }
-}
-
-template <class Decode>
-auto decode_body(std::string_view body, Decode&& decode) {
-  return decode_body(body, decode, [](const core::SpecError&) { return ErrorKind::Invalid; });
 }
 
 }  // namespace floatarm::server::service

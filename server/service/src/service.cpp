@@ -19,16 +19,6 @@ namespace {
 
 using codec::Json;
 
-// The study layer refuses a sweep over its point limit with this wording
-// (study/src/sweep_spec.cpp); the API answers it with 413, not 422.
-bool exceeds_point_limit(const core::SpecError& e) {
-  return e.message().find("points exceed the limit") != std::string::npos;
-}
-
-ErrorKind kind_of_refusal(const core::SpecError& e) {
-  return exceeds_point_limit(e) ? ErrorKind::TooLarge : ErrorKind::Invalid;
-}
-
 void check_points(std::uint64_t points, std::uint64_t limit, const std::string& field) {
   if (points > limit) {
     throw ServiceError(ErrorKind::TooLarge,
@@ -113,8 +103,7 @@ Submitted Service::submit_job(std::string_view body) {
 
 Submitted Service::submit_sweep(std::string_view body) {
   const study::SweepSpec spec = decode_body(
-      body, [](const Json& j) { return codec::sweep_document_from_json(j).sweep; },
-      kind_of_refusal);
+      body, [](const Json& j) { return codec::sweep_document_from_json(j).sweep; });
   const study::SweepGrid grid(spec);
   check_points(grid.size(), limits_.max_sweep_points, "axes");
   check_queue_room(grid.size());
@@ -128,8 +117,7 @@ Submitted Service::submit_sweep(std::string_view body) {
 
 Submitted Service::submit_study(std::string_view body) {
   const study::StudySpec spec = decode_body(
-      body, [](const Json& j) { return codec::study_document_from_json(j).study; },
-      kind_of_refusal);
+      body, [](const Json& j) { return codec::study_document_from_json(j).study; });
   check_points(study::SweepGrid(spec.training).size(), limits_.max_sweep_points, "training.axes");
   if (spec.validation) {
     check_points(study::SweepGrid(*spec.validation).size(), limits_.max_sweep_points,

@@ -57,7 +57,7 @@ struct SweepSpec {
 // Validates the spec (base scenario, axes, combination, the point limit) and
 // returns the number of points without expanding them. Throws SpecError naming
 // the field path: `axes.mass_ratios.step`, `axes.fields[1].path`, `base.movement_time_s`,
-// and `axes` for "... N points exceed the limit of M".
+// and `axes` for "... N points exceed the limit of M" (kind OverLimit).
 std::uint64_t point_count(const SweepSpec& spec);
 
 std::string to_string(Combination combination);
