@@ -12,7 +12,7 @@
 
 #include "floatarm/server/codec/json.hpp"
 #include "floatarm/server/service/service_limits.hpp"
-#include "floatarm/server/service/sweep_aggregates.hpp"
+#include "floatarm/server/service/aggregates_cache.hpp"
 #include "floatarm/server/service/sweep_grids.hpp"
 #include "floatarm/server/service/worker_pool.hpp"
 #include "floatarm/server/store/store.hpp"
@@ -66,7 +66,7 @@ class Service {
   store::Store& store_;
   ServiceLimits limits_;
   SweepGrids grids_;
-  SweepAggregates aggregates_;
+  AggregatesCache aggregates_;
   WorkerPool pool_;
 };
 

@@ -15,7 +15,7 @@
 
 namespace floatarm::server::service {
 
-class SweepAggregates {
+class AggregatesCache {
  public:
   // {"points": finished points aggregated, ...codec::aggregates_to_json}
   codec::Json get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep);

@@ -1,4 +1,4 @@
-#include "floatarm/server/service/sweep_aggregates.hpp"
+#include "floatarm/server/service/aggregates_cache.hpp"
 
 #include "floatarm/server/codec/json_sweep_results.hpp"
 #include "floatarm/server/service/point_summary.hpp"
@@ -6,7 +6,7 @@
 
 namespace floatarm::server::service {
 
-codec::Json SweepAggregates::get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep) {
+codec::Json AggregatesCache::get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep) {
   const std::uint64_t finished = sweep.counts.succeeded + sweep.counts.failed;
   const auto now = std::chrono::steady_clock::now();
   {
