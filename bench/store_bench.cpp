@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "floatarm/server/store/store.hpp"
+#include "floatarm/server/store/sqlite_store.hpp"
 
 namespace floatarm::bench {
 namespace {
@@ -28,7 +28,7 @@ using server::store::Page;
 using server::store::PointFilter;
 using server::store::PointOutcome;
 using server::store::State;
-using server::store::Store;
+using server::store::SqliteStore;
 
 class BenchFolder {
  public:
@@ -108,7 +108,7 @@ PointOutcome outcome_for(std::uint64_t index) {
 // ---------------------------------------------------------------- finish_points
 void BM_FinishPoints(benchmark::State& state) {
   const auto batch_size = static_cast<std::size_t>(state.range(0));
-  Store store(folder().file("finish-" + std::to_string(batch_size) + ".db"));
+  SqliteStore store(folder().file("finish-" + std::to_string(batch_size) + ".db"));
   const auto points = grid_100k();
   // A multiple of every batch size, so a batch never spans two sweeps.
   const std::vector<NewPoint> chunk(points.begin(), points.begin() + 256 * 80);
@@ -141,14 +141,14 @@ BENCHMARK(BM_FinishPoints)->Arg(64)->Arg(256)->UseRealTime()->Unit(benchmark::kM
 // One sweep of 100 000 points; the first 60 000 claimed and finished (a tenth
 // of them failed), so state filters split the rows.
 struct QuerySweep {
-  std::unique_ptr<Store> store;
+  std::unique_ptr<SqliteStore> store;
   std::int64_t sweep = 0;
 };
 
 QuerySweep& query_sweep() {
   static QuerySweep instance = [] {
     QuerySweep q;
-    q.store = std::make_unique<Store>(folder().file("query.db"));
+    q.store = std::make_unique<SqliteStore>(folder().file("query.db"));
     q.sweep = q.store->insert_sweep("{}", grid_100k());
     std::vector<PointOutcome> batch;
     for (int i = 0; i < 60000; ++i) {
@@ -253,12 +253,12 @@ BENCHMARK(BM_QueuedUnits)->UseRealTime()->Unit(benchmark::kMicrosecond);
 // the API stores it. Concurrent submissions share a transaction (group
 // commit, server/store/src/group_commit.hpp); jobs_per_s is the rate of all
 // threads together.
-Store& jobs_store() {
-  static Store store(folder().file("jobs.db"));
+SqliteStore& jobs_store() {
+  static SqliteStore store(folder().file("jobs.db"));
   return store;
 }
 void BM_InsertJob(benchmark::State& state) {
-  Store& store = jobs_store();
+  SqliteStore& store = jobs_store();
   const std::string spec(1744, 'x');
   for (auto _ : state) benchmark::DoNotOptimize(store.insert_job(spec));
   state.counters["jobs_per_s"] =
@@ -268,7 +268,7 @@ BENCHMARK(BM_InsertJob)->Threads(1)->Threads(8)->Threads(32)->UseRealTime()->Uni
 
 // ---------------------------------------------------------------- insert_sweep
 void BM_InsertSweep100k(benchmark::State& state) {
-  Store store(folder().file("insert.db"));
+  SqliteStore store(folder().file("insert.db"));
   const auto points = grid_100k();
   for (auto _ : state) {
     benchmark::DoNotOptimize(store.insert_sweep("{}", points));

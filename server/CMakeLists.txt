@@ -7,9 +7,11 @@ add_library(floatarm_codec STATIC ${FLOATARM_CODEC_SOURCES})
 target_include_directories(floatarm_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/codec/include)
 target_link_libraries(floatarm_codec PUBLIC floatarm_core floatarm_study nlohmann_json::nlohmann_json)
 
-# floatarm_store: the SQLite store of `floatarm serve`; every SQL statement lives here.
+# floatarm_store: the store of `floatarm serve`, one interface (store.hpp) and
+# its backends (src/sqlite/: SQLite); every SQL statement lives here.
 find_package(SQLite3 REQUIRED)
-file(GLOB FLOATARM_STORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/store/src/*.cpp)
+file(GLOB FLOATARM_STORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/store/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/store/src/sqlite/*.cpp)
 add_library(floatarm_store STATIC ${FLOATARM_STORE_SOURCES})
 target_include_directories(floatarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/store/include)
 target_link_libraries(floatarm_store PUBLIC SQLite::SQLite3 Threads::Threads)

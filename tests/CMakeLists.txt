@@ -29,9 +29,9 @@ file(GLOB FLOATARM_STORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sto
 if(FLOATARM_STORE_TESTS)
   add_executable(floatarm_store_tests ${FLOATARM_STORE_TESTS})
   target_link_libraries(floatarm_store_tests PRIVATE floatarm_store GTest::gtest_main)
-  # The store's internals (group_commit.hpp, the connection pool) are tested directly too.
+  # The SQLite backend's internals (group_commit.hpp, the connection pool) are tested directly too.
   target_include_directories(floatarm_store_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
-                                                          ${PROJECT_SOURCE_DIR}/server/store/src)
+                                                          ${PROJECT_SOURCE_DIR}/server/store/src/sqlite)
   gtest_discover_tests(floatarm_store_tests DISCOVERY_TIMEOUT 60)
 endif()
 

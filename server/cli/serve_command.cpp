@@ -88,8 +88,8 @@ int run(const ParsedArguments& args) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  store::Store store(db);
-  service::Service service(store, limits);
+  const std::unique_ptr<store::Store> store = store::open_store(db);
+  service::Service service(*store, limits);
   http::ApiServer api(service, options);
   const int port = api.bind();
   const store::RecoveryReport recovered = service.start();

@@ -10,6 +10,7 @@
 
 #include "floatarm/server/service/service.hpp"
 #include "floatarm/server/service/service_error.hpp"
+#include "floatarm/server/store/sqlite_store.hpp"
 #include "temp_folder.hpp"
 
 namespace floatarm::server::service {
@@ -59,7 +60,7 @@ ErrorKind refusal(const std::function<void()>& submit, std::string* field = null
 class ServiceTest : public ::testing::Test {
  protected:
   floatarm::testing::TempFolder folder{"floatarm-service-test"};
-  store::Store store{folder.file("floatarm.db")};
+  store::SqliteStore store{folder.file("floatarm.db")};
 };
 
 TEST_F(ServiceTest, AJobIsNotStarvedByALargeSweep) {

@@ -207,7 +207,7 @@ TEST(GroupCommit, ALoneOperationThatThrowsLeavesNothingWritten) {
 // concurrent submissions against room for 10 admit exactly 10.
 TEST(GroupCommit, TheJobQueueLimitHoldsExactlyUnderConcurrentSubmissions) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   constexpr std::uint64_t kLimit = 10;
   constexpr int kClients = 32;
   std::atomic<int> admitted{0}, refused{0};

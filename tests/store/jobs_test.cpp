@@ -19,7 +19,7 @@ JobOutcome succeeded_job() {
 
 TEST(StoreJobs, LifecycleFromQueuedToSucceeded) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   const auto id = store.insert_job("{\"spec\":1}");
   auto row = store.job(id);
   ASSERT_TRUE(row);
@@ -53,7 +53,7 @@ TEST(StoreJobs, LifecycleFromQueuedToSucceeded) {
 
 TEST(StoreJobs, FailedJobKeepsItsErrorAndField) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w"));
   JobOutcome outcome;
@@ -70,7 +70,7 @@ TEST(StoreJobs, FailedJobKeepsItsErrorAndField) {
 
 TEST(StoreJobs, ClaimsAreFirstInFirstOut) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 5; ++i) ids.push_back(store.insert_job("{\"n\":" + std::to_string(i) + "}"));
   for (const auto id : ids) {
@@ -83,7 +83,7 @@ TEST(StoreJobs, ClaimsAreFirstInFirstOut) {
 
 TEST(StoreJobs, FinishingTwiceOrFromAnotherWorkerChangesNothing) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
   EXPECT_FALSE(store.finish_job(id, "w2", succeeded_job()));
@@ -103,7 +103,7 @@ TEST(StoreJobs, FinishingTwiceOrFromAnotherWorkerChangesNothing) {
 
 TEST(StoreJobs, CancelInEachState) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   EXPECT_FALSE(store.cancel_job(42).found);
 
   const auto running = store.insert_job("{}");
@@ -138,7 +138,7 @@ TEST(StoreJobs, CancelInEachState) {
 
 TEST(StoreJobs, ListsAreNewestFirstWithTotals) {
   TempFolder folder;
-  Store store(folder.file("jobs.db"));
+  SqliteStore store(folder.file("jobs.db"));
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 7; ++i) ids.push_back(store.insert_job("{}"));
   ASSERT_TRUE(store.claim_job("w"));  // ids[0] runs

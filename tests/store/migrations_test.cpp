@@ -15,7 +15,7 @@ using testing::TempFolder;
 TEST(StoreMigrations, FreshFileGetsTheLatestVersionAndItsPragmas) {
   TempFolder folder;
   const std::string path = folder.file("nested/folder/fresh.db");
-  Store store(path);
+  SqliteStore store(path);
   EXPECT_GE(store.schema_version(), 1);
   EXPECT_EQ(testing::query_int(path, "PRAGMA user_version"), store.schema_version());
   EXPECT_EQ(store.path(), path);
@@ -42,12 +42,12 @@ TEST(StoreMigrations, ReopeningAtTheLatestVersionChangesNothing) {
   std::int64_t job = 0;
   int version = 0;
   {
-    Store store(path);
+    SqliteStore store(path);
     version = store.schema_version();
     job = store.insert_job("{\"a\":1}");
   }
   const auto schema_before = testing::query_int(path, "PRAGMA schema_version");
-  Store store(path);
+  SqliteStore store(path);
   EXPECT_EQ(store.schema_version(), version);
   // PRAGMA schema_version moves on every schema change, so no migration ran.
   EXPECT_EQ(testing::query_int(path, "PRAGMA schema_version"), schema_before);
@@ -60,12 +60,12 @@ TEST(StoreMigrations, AFileFromNewerCodeIsRefused) {
   const std::string path = folder.file("newer.db");
   int version = 0;
   {
-    Store store(path);
+    SqliteStore store(path);
     version = store.schema_version();
   }
   testing::exec_sql(path, "PRAGMA user_version = " + std::to_string(version + 1));
   try {
-    Store store(path);
+    SqliteStore store(path);
     FAIL() << "a newer schema was accepted";
   } catch (const std::runtime_error& error) {
     const std::string message = error.what();
@@ -82,7 +82,7 @@ TEST(StoreMigrations, AnUnwritablePathIsAnErrorNamingIt) {
   testing::exec_sql(blocker, "CREATE TABLE t (x)");
   const std::string path = blocker + "/store.db";
   try {
-    Store store(path);
+    SqliteStore store(path);
     FAIL() << "opened " << path;
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();

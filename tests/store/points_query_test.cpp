@@ -28,7 +28,7 @@ class StorePointQueries : public ::testing::Test {
   static constexpr std::uint64_t kPoints = 360;
 
   void SetUp() override {
-    store_ = std::make_unique<Store>(folder_.file("points.db"));
+    store_ = std::make_unique<SqliteStore>(folder_.file("points.db"));
     points_ = grid_points(kPoints);
     sweep_ = store_->insert_sweep("{}", points_);
     // A mix of states: every 3rd point succeeded, every 7th failed, a few running.
@@ -63,7 +63,7 @@ class StorePointQueries : public ::testing::Test {
   }
 
   TempFolder folder_;
-  std::unique_ptr<Store> store_;
+  std::unique_ptr<SqliteStore> store_;
   std::vector<NewPoint> points_;
   std::vector<PointRow> all_;
   std::int64_t sweep_ = 0;
@@ -116,7 +116,7 @@ TEST_F(StorePointQueries, RowsCarryTheirPointAndTarget) {
 
 TEST(StorePointQueriesOneMassRatio, AFilterMatchingEveryPointGivesTheStateAlone) {
   TempFolder folder;
-  Store store(folder.file("one-ratio.db"));
+  SqliteStore store(folder.file("one-ratio.db"));
   auto points = grid_points(50);
   for (auto& point : points) point.mass_ratio = 3.0;
   const auto sweep = store.insert_sweep("{}", points);

@@ -18,7 +18,7 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
   const std::string path = folder.file("recovery.db");
   std::int64_t job = 0, sweep = 0, study = 0;
   {
-    Store store(path);
+    SqliteStore store(path);
     job = store.insert_job("{}");
     sweep = store.insert_sweep("{}", grid_points(5));
     study = store.insert_study("{}", 10);
@@ -27,7 +27,7 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
     SCOPED_TRACE(::testing::Message() << "attempt " << attempt);
     {
       // Claim, then "crash": the Store goes away without finishing anything.
-      Store store(path);
+      SqliteStore store(path);
       ASSERT_TRUE(store.claim_job("w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
@@ -38,7 +38,7 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
       evaluation.components_json = "{}";
       store.append_evaluation(study, evaluation, 1.0, "{}");
     }
-    Store store(path);
+    SqliteStore store(path);
     const auto report = store.recover(kMaxAttempts);
     const bool abandoned = attempt == kMaxAttempts;
     EXPECT_EQ(report.jobs_requeued, abandoned ? 0u : 1u);
@@ -72,7 +72,7 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
       EXPECT_EQ(study_row->state, State::Queued);
     }
   }
-  Store store(path);
+  SqliteStore store(path);
   const auto quiet = store.recover(kMaxAttempts);
   EXPECT_EQ(quiet.jobs_requeued + quiet.points_requeued + quiet.studies_requeued, 0u);
 }
@@ -82,12 +82,12 @@ TEST(StoreRecovery, ASweepWhoseLastPointsAreAbandonedEnds) {
   const std::string path = folder.file("recovery.db");
   std::int64_t sweep = 0;
   {
-    Store store(path);
+    SqliteStore store(path);
     sweep = store.insert_sweep("{}", grid_points(2));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
   }
-  Store store(path);
+  SqliteStore store(path);
   const auto report = store.recover(1);
   EXPECT_EQ(report.points_abandoned, 2u);
   const auto row = store.sweep(sweep);
@@ -103,12 +103,12 @@ TEST(StoreRecovery, ACancelledSweepInterruptedEndsCancelled) {
   const std::string path = folder.file("recovery.db");
   std::int64_t sweep = 0;
   {
-    Store store(path);
+    SqliteStore store(path);
     sweep = store.insert_sweep("{}", grid_points(4));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
     ASSERT_EQ(store.cancel_sweep(sweep).state, State::Running);
   }
-  Store store(path);
+  SqliteStore store(path);
   store.recover(kMaxAttempts);
   const auto row = store.sweep(sweep);
   EXPECT_EQ(row->state, State::Cancelled);

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "floatarm/server/store/store.hpp"
+#include "floatarm/server/store/sqlite_store.hpp"
 
 namespace floatarm::server::store::testing {
 
@@ -77,7 +77,7 @@ inline std::uint64_t count_points(const std::string& db_path, std::int64_t sweep
 }
 
 // A sweep's counters equal COUNT(*) by state.
-inline ::testing::AssertionResult counters_match_rows(Store& store, std::int64_t sweep_id) {
+inline ::testing::AssertionResult counters_match_rows(SqliteStore& store, std::int64_t sweep_id) {
   const auto sweep = store.sweep(sweep_id);
   if (!sweep) return ::testing::AssertionFailure() << "no sweep " << sweep_id;
   const PointCounts& c = sweep->counts;

@@ -29,7 +29,7 @@ EvaluationRow evaluation(std::uint64_t index, double objective) {
 class StoreStudies : public ::testing::Test {
  protected:
   void SetUp() override {
-    store_ = std::make_unique<Store>(folder_.file("studies.db"));
+    store_ = std::make_unique<SqliteStore>(folder_.file("studies.db"));
     study_ = store_->insert_study("{\"maxeval\":20}", 20);
   }
   void append(std::uint64_t index, double objective) {
@@ -37,7 +37,7 @@ class StoreStudies : public ::testing::Test {
                               "{\"index\":" + std::to_string(index) + "}");
   }
   TempFolder folder_;
-  std::unique_ptr<Store> store_;
+  std::unique_ptr<SqliteStore> store_;
   std::int64_t study_ = 0;
 };
 

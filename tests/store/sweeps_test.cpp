@@ -20,7 +20,7 @@ using testing::TempFolder;
 
 TEST(StoreSweeps, InsertKeepsEveryPointQueued) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto id = store.insert_sweep("{\"axes\":{}}", grid_points(30));
   const auto sweep = store.sweep(id);
   ASSERT_TRUE(sweep);
@@ -36,7 +36,7 @@ TEST(StoreSweeps, InsertKeepsEveryPointQueued) {
 
 TEST(StoreSweeps, ClaimTakesTheLowestIndexAndStartsTheSweep) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto points = grid_points(4);
   const auto id = store.insert_sweep("{}", points);
   const auto first = store.claim_point(id, "w1");
@@ -58,7 +58,7 @@ TEST(StoreSweeps, ClaimTakesTheLowestIndexAndStartsTheSweep) {
 
 TEST(StoreSweeps, EightThreadsClaimEveryPointExactlyOnce) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   constexpr std::uint64_t kPoints = 400;
   const auto id = store.insert_sweep("{}", grid_points(kPoints));
   std::mutex mutex;
@@ -100,7 +100,7 @@ TEST(StoreSweeps, EightThreadsClaimEveryPointExactlyOnce) {
 
 TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto id = store.insert_sweep("{}", grid_points(6));
   for (int i = 0; i < 6; ++i) ASSERT_TRUE(store.claim_point(id, "w"));
   std::vector<PointOutcome> batch = {
@@ -149,7 +149,7 @@ TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
 
 TEST(StoreSweeps, FinishingAgainOrFromAnotherWorkerChangesNothing) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto id = store.insert_sweep("{}", grid_points(3));
   ASSERT_TRUE(store.claim_point(id, "w1"));
   ASSERT_TRUE(store.claim_point(id, "w2"));
@@ -167,7 +167,7 @@ TEST(StoreSweeps, FinishingAgainOrFromAnotherWorkerChangesNothing) {
 
 TEST(StoreSweeps, CancelAQueuedSweepEndsItAtOnce) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   EXPECT_FALSE(store.cancel_sweep(9).found);
   const auto id = store.insert_sweep("{}", grid_points(10));
   const auto result = store.cancel_sweep(id);
@@ -190,7 +190,7 @@ TEST(StoreSweeps, CancelAQueuedSweepEndsItAtOnce) {
 
 TEST(StoreSweeps, CancelARunningSweepWaitsForItsRunningPoints) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto id = store.insert_sweep("{}", grid_points(10));
   ASSERT_TRUE(store.claim_point(id, "w"));
   ASSERT_TRUE(store.claim_point(id, "w"));
@@ -216,7 +216,7 @@ TEST(StoreSweeps, CancelARunningSweepWaitsForItsRunningPoints) {
 
 TEST(StoreSweeps, CancelAFinishedSweepIsAConflict) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto id = store.insert_sweep("{}", grid_points(1));
   ASSERT_TRUE(store.claim_point(id, "w"));
   ASSERT_EQ(store.finish_points(id, "w", {succeeded_outcome(0, 0.1)}), 1u);
@@ -230,7 +230,7 @@ TEST(StoreSweeps, CancelAFinishedSweepIsAConflict) {
 
 TEST(StoreSweeps, ListsAreNewestFirst) {
   TempFolder folder;
-  Store store(folder.file("sweeps.db"));
+  SqliteStore store(folder.file("sweeps.db"));
   const auto a = store.insert_sweep("{}", grid_points(2));
   const auto b = store.insert_sweep("{}", grid_points(3));
   const auto c = store.insert_sweep("{}", grid_points(1));

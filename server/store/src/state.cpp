@@ -1,8 +1,8 @@
-// States of jobs, sweep points and studies, and the store's clock.
+// The states of the one lifecycle, and the store's clock.
 #include <array>
 #include <chrono>
 
-#include "floatarm/server/store/store.hpp"
+#include "floatarm/server/store/rows.hpp"
 
 namespace floatarm::server::store {
 namespace {

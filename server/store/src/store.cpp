@@ -1,114 +1,23 @@
-// Opening the store, the queue totals, and the sweep helpers every write shares.
-#include <filesystem>
-#include <limits>
-#include <stdexcept>
-#include <system_error>
+// What every backend shares: the calls written over the others, and the
+// choice of backend by location.
+#include "floatarm/server/store/store.hpp"
 
-#include "migrations.hpp"
-#include "store_impl.hpp"
+#include <limits>
+
+#include "floatarm/server/store/sqlite_store.hpp"
 
 namespace floatarm::server::store {
-namespace {
 
-void create_parent_folder(const std::string& path) {
-  const auto parent = std::filesystem::path(path).parent_path();
-  if (parent.empty()) return;
-  std::error_code error;
-  std::filesystem::create_directories(parent, error);
-  if (error) {
-    throw std::runtime_error("cannot create the folder of the database: " + error.message() + " (" +
-                             path + ")");
-  }
+std::int64_t Store::insert_job(const std::string& spec_json) {
+  return *admit_job(spec_json, std::numeric_limits<std::uint64_t>::max()).id;
 }
 
-std::int64_t clamp_to_int64(std::uint64_t value) {
-  constexpr auto kMax = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
-  return static_cast<std::int64_t>(value > kMax ? kMax : value);
+std::vector<EvaluationRow> Store::evaluations(std::int64_t study_id) {
+  return evaluations_after(study_id, -1, std::numeric_limits<std::uint64_t>::max());
 }
 
-}  // namespace
-
-Store::Store(std::string path) : impl_(std::make_unique<Impl>(std::move(path))) {
-  create_parent_folder(impl_->path);
-  auto connection = impl_->pool.acquire();
-  impl_->version = migrate(*connection);
-  impl_->checkpointer = std::make_unique<Checkpointer>(impl_->path);
-}
-
-Store::~Store() = default;
-
-const std::string& Store::path() const { return impl_->path; }
-
-int Store::schema_version() const { return impl_->version; }
-
-std::int64_t sql_limit(const Page& page) { return clamp_to_int64(page.limit); }
-std::int64_t sql_offset(const Page& page) { return clamp_to_int64(page.offset); }
-
-void CountDelta::add(State state, std::int64_t n) {
-  switch (state) {
-    case State::Queued:
-      queued += n;
-      break;
-    case State::Running:
-      running += n;
-      break;
-    case State::Succeeded:
-      succeeded += n;
-      break;
-    case State::Failed:
-      failed += n;
-      break;
-    case State::Cancelled:
-      cancelled += n;
-      break;
-  }
-}
-
-void apply_counts(sqlite::Connection& connection, std::int64_t sweep_id, const CountDelta& delta) {
-  if (delta.empty()) return;
-  auto update = connection.prepare(
-      "UPDATE sweeps SET queued = queued + ?2, running = running + ?3, "
-      "succeeded = succeeded + ?4, failed = failed + ?5, cancelled = cancelled + ?6 "
-      "WHERE id = ?1");
-  update->bind(1, sweep_id)
-      .bind(2, delta.queued)
-      .bind(3, delta.running)
-      .bind(4, delta.succeeded)
-      .bind(5, delta.failed)
-      .bind(6, delta.cancelled)
-      .run();
-}
-
-bool settle_sweep(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs now) {
-  auto update = connection.prepare(
-      "UPDATE sweeps SET state = CASE WHEN cancel_requested THEN 'cancelled' ELSE 'succeeded' END, "
-      "finished_ms = ?2 "
-      "WHERE id = ?1 AND queued = 0 AND running = 0 AND state IN ('queued', 'running')");
-  update->bind(1, sweep_id).bind(2, now).run();
-  return connection.changes() > 0;
-}
-
-std::uint64_t count_queued_units(sqlite::Connection& connection) {
-  // Two counter rows plus the sweeps that are not final: no count over a queue.
-  auto query = connection.prepare(
-      "SELECT (SELECT COALESCE(SUM(queued), 0) FROM queue_totals) + "
-      "(SELECT COALESCE(SUM(queued), 0) FROM sweeps WHERE state IN ('queued', 'running'))");
-  query->step();
-  return query->column_uint64(0);
-}
-
-std::uint64_t Store::queued_units() {
-  auto connection = impl_->pool.acquire();
-  return count_queued_units(*connection);
-}
-
-std::uint64_t Store::running_units() {
-  auto connection = impl_->pool.acquire();
-  auto query = connection->prepare(
-      "SELECT (SELECT COALESCE(SUM(running), 0) FROM queue_totals) + "
-      "(SELECT COALESCE(SUM(running), 0) FROM sweeps WHERE state IN ('queued', 'running'))");
-  query->step();
-  return query->column_uint64(0);
+std::unique_ptr<Store> open_store(const std::string& location) {
+  return std::make_unique<SqliteStore>(location);
 }
 
 }  // namespace floatarm::server::store

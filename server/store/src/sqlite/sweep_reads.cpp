@@ -5,8 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "rows.hpp"
-#include "store_impl.hpp"
+#include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -142,48 +141,23 @@ PageOf<PointRow> page_of_candidates(sqlite::Connection& connection, std::int64_t
   return result;
 }
 
-std::optional<SweepRow> read_sweep_by_id(sqlite::Connection& connection, std::int64_t id) {
-  auto query =
-      connection.prepare(std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?1");
-  query->bind(1, id);
-  if (!query->step()) return std::nullopt;
-  return read_sweep(*query);
-}
-
 }  // namespace
 
-std::optional<SweepRow> Store::sweep(std::int64_t id) {
+std::optional<SweepRow> SqliteStore::sweep(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  return read_sweep_by_id(*connection, id);
+  return read_by_id<SweepRow>(*connection, "sweeps", kSweepColumns, id, read_sweep);
 }
 
-PageOf<SweepRow> Store::sweeps(std::optional<State> state, Page page) {
+PageOf<SweepRow> SqliteStore::sweeps(std::optional<State> state, Page page) {
   auto connection = impl_->pool.acquire();
-  sqlite::Transaction snapshot(*connection, sqlite::Transaction::Mode::Deferred);
-  PageOf<SweepRow> result;
-  const std::string where = state ? " WHERE state = ?1" : "";
-  {
-    auto query = connection->prepare(std::string("SELECT ") + kSweepColumns + " FROM sweeps" +
-                                     where + " ORDER BY id DESC LIMIT ?2 OFFSET ?3");
-    if (state) query->bind(1, to_string(*state));
-    query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
-    while (query->step()) result.items.push_back(read_sweep(*query));
-  }
-  {
-    auto count = connection->prepare("SELECT COUNT(*) FROM sweeps" + where);
-    if (state) count->bind(1, to_string(*state));
-    count->step();
-    result.total = count->column_uint64(0);
-  }
-  snapshot.commit();
-  return result;
+  return read_page<SweepRow>(*connection, "sweeps", kSweepColumns, state, page, read_sweep);
 }
 
-PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter, Page page) {
+PageOf<PointRow> SqliteStore::points(std::int64_t sweep_id, const PointFilter& filter, Page page) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction snapshot(*connection, sqlite::Transaction::Mode::Deferred);
   PageOf<PointRow> result;
-  const auto sweep = read_sweep_by_id(*connection, sweep_id);
+  const auto sweep = read_by_id<SweepRow>(*connection, "sweeps", kSweepColumns, sweep_id, read_sweep);
   if (!sweep) return result;
 
   PointFilter effective = filter;
@@ -223,7 +197,7 @@ PageOf<PointRow> Store::points(std::int64_t sweep_id, const PointFilter& filter,
   return result;
 }
 
-std::vector<PointRow> Store::finished_points(std::int64_t sweep_id) {
+std::vector<PointRow> SqliteStore::finished_points(std::int64_t sweep_id) {
   auto connection = impl_->pool.acquire();
   auto query = connection->prepare(std::string("SELECT ") + kPointColumns +
                                    " FROM sweep_points WHERE sweep_id = ?1 "

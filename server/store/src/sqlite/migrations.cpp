@@ -2,9 +2,9 @@
 // shipped: append a new one, so files written by older builds upgrade.
 #include "migrations.hpp"
 
-#include <array>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace floatarm::server::store {
 namespace {
@@ -24,7 +24,7 @@ namespace {
 //   slower finish_points); a state filter on top reads the candidate rows;
 // - queued_units(): queue_totals, kept by triggers on jobs and studies, plus
 //   the counters of the sweeps that are not final (few rows).
-constexpr std::string_view kInitialSchema = R"sql(
+constexpr std::string_view kInitialTables = R"sql(
 CREATE TABLE jobs (
   id INTEGER PRIMARY KEY,
   state TEXT NOT NULL DEFAULT 'queued'
@@ -139,47 +139,43 @@ CREATE TABLE study_evaluations (
 ) WITHOUT ROWID;
 
 -- Queued and running jobs and studies, so queued_units() (run on every
--- submission) reads two rows instead of counting a long queue.
+-- submission) reads two rows instead of counting a long queue; kept by the
+-- triggers of queue_total_triggers() below.
 CREATE TABLE queue_totals (
   kind TEXT PRIMARY KEY,
   queued INTEGER NOT NULL DEFAULT 0,
   running INTEGER NOT NULL DEFAULT 0
 );
 INSERT INTO queue_totals (kind) VALUES ('job'), ('study');
-
-CREATE TRIGGER jobs_totals_insert AFTER INSERT ON jobs BEGIN
-  UPDATE queue_totals SET queued = queued + (NEW.state = 'queued'),
-                          running = running + (NEW.state = 'running') WHERE kind = 'job';
-END;
-CREATE TRIGGER jobs_totals_update AFTER UPDATE OF state ON jobs
-WHEN OLD.state <> NEW.state BEGIN
-  UPDATE queue_totals
-    SET queued = queued + (NEW.state = 'queued') - (OLD.state = 'queued'),
-        running = running + (NEW.state = 'running') - (OLD.state = 'running')
-    WHERE kind = 'job';
-END;
-CREATE TRIGGER jobs_totals_delete AFTER DELETE ON jobs BEGIN
-  UPDATE queue_totals SET queued = queued - (OLD.state = 'queued'),
-                          running = running - (OLD.state = 'running') WHERE kind = 'job';
-END;
-CREATE TRIGGER studies_totals_insert AFTER INSERT ON studies BEGIN
-  UPDATE queue_totals SET queued = queued + (NEW.state = 'queued'),
-                          running = running + (NEW.state = 'running') WHERE kind = 'study';
-END;
-CREATE TRIGGER studies_totals_update AFTER UPDATE OF state ON studies
-WHEN OLD.state <> NEW.state BEGIN
-  UPDATE queue_totals
-    SET queued = queued + (NEW.state = 'queued') - (OLD.state = 'queued'),
-        running = running + (NEW.state = 'running') - (OLD.state = 'running')
-    WHERE kind = 'study';
-END;
-CREATE TRIGGER studies_totals_delete AFTER DELETE ON studies BEGIN
-  UPDATE queue_totals SET queued = queued - (OLD.state = 'queued'),
-                          running = running - (OLD.state = 'running') WHERE kind = 'study';
-END;
 )sql";
 
-constexpr std::array<std::string_view, 1> kMigrations = {kInitialSchema};
+// The triggers that keep `kind`'s row of queue_totals equal to the queued
+// and running rows of `table`: the same for every unit table of the lifecycle.
+std::string queue_total_triggers(const std::string& table, const std::string& kind) {
+  return "CREATE TRIGGER " + table + "_totals_insert AFTER INSERT ON " + table + " BEGIN\n" +
+         "  UPDATE queue_totals SET queued = queued + (NEW.state = 'queued'),\n"
+         "                          running = running + (NEW.state = 'running') WHERE kind = '" +
+         kind + "';\nEND;\n" +
+         "CREATE TRIGGER " + table + "_totals_update AFTER UPDATE OF state ON " + table + "\n" +
+         "WHEN OLD.state <> NEW.state BEGIN\n"
+         "  UPDATE queue_totals\n"
+         "    SET queued = queued + (NEW.state = 'queued') - (OLD.state = 'queued'),\n"
+         "        running = running + (NEW.state = 'running') - (OLD.state = 'running')\n"
+         "    WHERE kind = '" + kind + "';\nEND;\n" +
+         "CREATE TRIGGER " + table + "_totals_delete AFTER DELETE ON " + table + " BEGIN\n" +
+         "  UPDATE queue_totals SET queued = queued - (OLD.state = 'queued'),\n"
+         "                          running = running - (OLD.state = 'running') WHERE kind = '" +
+         kind + "';\nEND;\n";
+}
+
+// Migration k is element k-1.
+const std::vector<std::string>& all_migrations() {
+  static const std::vector<std::string> migrations = {
+      std::string(kInitialTables) + queue_total_triggers("jobs", "job") +
+          queue_total_triggers("studies", "study"),
+  };
+  return migrations;
+}
 
 int user_version(sqlite::Connection& connection) {
   auto statement = connection.prepare("PRAGMA user_version");
@@ -196,9 +192,9 @@ int user_version(sqlite::Connection& connection) {
 
 }  // namespace
 
-std::span<const std::string_view> migrations() { return kMigrations; }
+const std::vector<std::string>& migrations() { return all_migrations(); }
 
-int latest_schema_version() { return static_cast<int>(kMigrations.size()); }
+int latest_schema_version() { return static_cast<int>(all_migrations().size()); }
 
 int migrate(sqlite::Connection& connection) {
   const int latest = latest_schema_version();
@@ -210,7 +206,7 @@ int migrate(sqlite::Connection& connection) {
   version = user_version(connection);  // another process may have migrated meanwhile
   if (version > latest) refuse_newer(connection, version);
   for (int next = version + 1; next <= latest; ++next) {
-    connection.exec(kMigrations[static_cast<std::size_t>(next - 1)]);
+    connection.exec(all_migrations()[static_cast<std::size_t>(next - 1)]);
   }
   // PRAGMA takes no bound parameters; the value is our own integer.
   connection.exec("PRAGMA user_version = " + std::to_string(latest));

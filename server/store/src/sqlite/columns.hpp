@@ -1,7 +1,7 @@
 #pragma once
 // The column lists of each row type and the readers that turn a result row
 // into the public structs, so every SELECT of a row type reads it the same way.
-#include "floatarm/server/store/store.hpp"
+#include "floatarm/server/store/rows.hpp"
 #include "sqlite_connection.hpp"
 
 namespace floatarm::server::store {
@@ -9,14 +9,20 @@ namespace floatarm::server::store {
 // Reads the state column (throws on a name the code does not know).
 State read_state(const sqlite::Statement& statement, int column);
 
-// jobs: kJobColumns in order; kJobListColumns leaves result_json empty
-// (lists need only the summary, and results may be large).
-inline constexpr const char* kJobColumns =
-    "id, state, spec_json, created_ms, started_ms, finished_ms, attempts, worker, "
-    "cancel_requested, error, error_field, summary_json, result_json";
-inline constexpr const char* kJobListColumns =
-    "id, state, spec_json, created_ms, started_ms, finished_ms, attempts, worker, "
-    "cancel_requested, error, error_field, summary_json, ''";
+// The lifecycle's columns, the same first columns of every unit table (jobs,
+// studies), read by read_unit; `result` is the result column or '' for lists.
+// A macro so that each table's list is one string literal.
+#define FLOATARM_UNIT_COLUMNS(result)                                                        \
+  "id, state, spec_json, created_ms, started_ms, finished_ms, attempts, worker, "            \
+  "cancel_requested, error, error_field, " result
+inline constexpr int kUnitColumnCount = 12;
+// Reads the lifecycle's columns into `row`.
+void read_unit(const sqlite::Statement& statement, UnitRow& row);
+
+// jobs: kJobListColumns leaves result_json empty (lists need only the
+// summary, and results may be large).
+inline constexpr const char* kJobColumns = FLOATARM_UNIT_COLUMNS("result_json") ", summary_json";
+inline constexpr const char* kJobListColumns = FLOATARM_UNIT_COLUMNS("''") ", summary_json";
 JobRow read_job(const sqlite::Statement& statement);
 
 inline constexpr const char* kSweepColumns =
@@ -32,9 +38,7 @@ inline constexpr const char* kPointColumns =
 PointRow read_point(const sqlite::Statement& statement);
 
 inline constexpr const char* kStudyColumns =
-    "id, state, spec_json, created_ms, started_ms, finished_ms, attempts, worker, "
-    "cancel_requested, evaluations, maxeval, best_objective, best_json, result_json, error, "
-    "error_field";
+    FLOATARM_UNIT_COLUMNS("result_json") ", evaluations, maxeval, best_objective, best_json";
 StudyRow read_study(const sqlite::Statement& statement);
 
 inline constexpr const char* kEvaluationColumns =

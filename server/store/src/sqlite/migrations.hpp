@@ -1,15 +1,15 @@
 #pragma once
 // The schema as numbered migrations: migration k brings a file from version
 // k-1 to k, and the file's version is PRAGMA user_version.
-#include <span>
-#include <string_view>
+#include <string>
+#include <vector>
 
 #include "sqlite_connection.hpp"
 
 namespace floatarm::server::store {
 
 // Migration k is element k-1; the last one's number is the latest version.
-std::span<const std::string_view> migrations();
+const std::vector<std::string>& migrations();
 int latest_schema_version();
 
 // Applies the missing migrations in one IMMEDIATE transaction (two servers

@@ -1,5 +1,5 @@
 // Result rows -> public structs, column by column in the order of rows.hpp.
-#include "rows.hpp"
+#include "columns.hpp"
 
 #include <stdexcept>
 
@@ -13,8 +13,7 @@ State read_state(const sqlite::Statement& statement, int column) {
   return *state;
 }
 
-JobRow read_job(const sqlite::Statement& s) {
-  JobRow row;
+void read_unit(const sqlite::Statement& s, UnitRow& row) {
   row.id = s.column_int64(0);
   row.state = read_state(s, 1);
   row.spec_json = s.column_text(2);
@@ -26,8 +25,13 @@ JobRow read_job(const sqlite::Statement& s) {
   row.cancel_requested = s.column_int(8) != 0;
   row.error = s.column_text(9);
   row.error_field = s.column_text(10);
-  row.summary_json = s.column_text(11);
-  row.result_json = s.column_text(12);
+  row.result_json = s.column_text(11);
+}
+
+JobRow read_job(const sqlite::Statement& s) {
+  JobRow row;
+  read_unit(s, row);
+  row.summary_json = s.column_text(kUnitColumnCount);
   return row;
 }
 
@@ -80,22 +84,11 @@ PointRow read_point(const sqlite::Statement& s) {
 
 StudyRow read_study(const sqlite::Statement& s) {
   StudyRow row;
-  row.id = s.column_int64(0);
-  row.state = read_state(s, 1);
-  row.spec_json = s.column_text(2);
-  row.created_ms = s.column_int64(3);
-  row.started_ms = s.column_int64(4);
-  row.finished_ms = s.column_int64(5);
-  row.attempts = s.column_int(6);
-  row.worker = s.column_text(7);
-  row.cancel_requested = s.column_int(8) != 0;
-  row.evaluations = s.column_uint64(9);
-  row.maxeval = s.column_uint64(10);
-  row.best_objective = s.column_optional_double(11);
-  row.best_json = s.column_text(12);
-  row.result_json = s.column_text(13);
-  row.error = s.column_text(14);
-  row.error_field = s.column_text(15);
+  read_unit(s, row);
+  row.evaluations = s.column_uint64(kUnitColumnCount);
+  row.maxeval = s.column_uint64(kUnitColumnCount + 1);
+  row.best_objective = s.column_optional_double(kUnitColumnCount + 2);
+  row.best_json = s.column_text(kUnitColumnCount + 3);
   return row;
 }
 

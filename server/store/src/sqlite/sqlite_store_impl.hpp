@@ -1,20 +1,22 @@
 #pragma once
-// What the Store's source files share: the pool, and helpers that run inside
-// a caller's transaction.
+// What the SQLite store's source files share: the pool, the tables of the one
+// lifecycle, and the sweep helpers that run inside a caller's transaction.
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "checkpointer.hpp"
+#include "columns.hpp"
 #include "connection_pool.hpp"
-#include "floatarm/server/store/store.hpp"
+#include "floatarm/server/store/sqlite_store.hpp"
 #include "group_commit.hpp"
+#include "lifecycle.hpp"
 #include "sqlite_connection.hpp"
 
 namespace floatarm::server::store {
 
-struct Store::Impl {
+struct SqliteStore::Impl {
   explicit Impl(std::string file) : path(std::move(file)), pool(path), writes(pool) {}
   std::string path;
   int version = 0;
@@ -24,12 +26,12 @@ struct Store::Impl {
   std::unique_ptr<Checkpointer> checkpointer;  // started once the schema is current
 };
 
+// The units of the one lifecycle (lifecycle.hpp).
+inline constexpr UnitTable kJobsTable{"jobs", kJobColumns, kJobListColumns, true};
+inline constexpr UnitTable kStudiesTable{"studies", kStudyColumns, kStudyColumns, false};
+
 // Queued jobs + queued points + queued studies, as the connection sees them.
 std::uint64_t count_queued_units(sqlite::Connection& connection);
-
-// Page values as SQLite's signed integers (a limit past INT64_MAX means "all").
-std::int64_t sql_limit(const Page& page);
-std::int64_t sql_offset(const Page& page);
 
 // Signed changes to a sweep's per-state point counters.
 struct CountDelta {
@@ -44,14 +46,5 @@ void apply_counts(sqlite::Connection& connection, std::int64_t sweep_id, const C
 // Ends the sweep when no point is queued or running: cancelled if a cancel
 // was requested, else succeeded. Returns true when it ended now.
 bool settle_sweep(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs now);
-
-// Cancels one job or study (`table` is "jobs" or "studies", never user input):
-// queued -> cancelled at once; running -> cancel_requested, which the worker
-// honours when it finishes; final -> a conflict, nothing changed.
-CancelResult cancel_unit(sqlite::Connection& connection, const std::string& table, std::int64_t id);
-
-// "abandoned after N attempts (the server stopped while it ran)" as SQL.
-inline constexpr const char* kAbandonedErrorSql =
-    "'abandoned after ' || attempts || ' attempts (the server stopped while it ran)'";
 
 }  // namespace floatarm::server::store

@@ -3,43 +3,10 @@
 #include <string>
 #include <vector>
 
-#include "store_impl.hpp"
+#include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
 namespace {
-
-struct Moved {
-  std::uint64_t requeued = 0, abandoned = 0;
-};
-
-// Jobs and studies share their columns for this. A row whose cancel was
-// requested ends cancelled: the run that would have honoured it is gone.
-Moved recover_table(sqlite::Connection& connection, const std::string& table, int max_attempts,
-                    TimeMs now) {
-  Moved moved;
-  {
-    auto cancel = connection.prepare("UPDATE " + table +
-                                     " SET state = 'cancelled', finished_ms = ?1 "
-                                     "WHERE state = 'running' AND cancel_requested = 1");
-    cancel->bind(1, now).run();
-  }
-  {
-    auto abandon = connection.prepare("UPDATE " + table +
-                                      " SET state = 'failed', error = " + kAbandonedErrorSql +
-                                      ", error_field = '', finished_ms = ?1 "
-                                      "WHERE state = 'running' AND attempts >= ?2");
-    abandon->bind(1, now).bind(2, max_attempts).run();
-    moved.abandoned = static_cast<std::uint64_t>(connection.changes());
-  }
-  {
-    auto requeue = connection.prepare("UPDATE " + table +
-                                      " SET state = 'queued', worker = '', started_ms = 0 "
-                                      "WHERE state = 'running'");
-    requeue->run();
-    moved.requeued = static_cast<std::uint64_t>(connection.changes());
-  }
-  return moved;
-}
 
 // The points of one sweep; its counters and state follow.
 Moved recover_sweep(sqlite::Connection& connection, std::int64_t sweep_id, bool cancel_requested,
@@ -75,17 +42,17 @@ Moved recover_sweep(sqlite::Connection& connection, std::int64_t sweep_id, bool 
 
 }  // namespace
 
-RecoveryReport Store::recover(int max_attempts) {
+RecoveryReport SqliteStore::recover(int max_attempts) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   const TimeMs now = now_ms();
   RecoveryReport report;
 
-  const Moved jobs = recover_table(*connection, "jobs", max_attempts, now);
+  const Moved jobs = recover_units(*connection, kJobsTable, max_attempts, now);
   report.jobs_requeued = jobs.requeued;
   report.jobs_abandoned = jobs.abandoned;
 
-  const Moved studies = recover_table(*connection, "studies", max_attempts, now);
+  const Moved studies = recover_units(*connection, kStudiesTable, max_attempts, now);
   report.studies_requeued = studies.requeued;
   report.studies_abandoned = studies.abandoned;
 

@@ -6,8 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rows.hpp"
-#include "store_impl.hpp"
+#include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -27,7 +26,7 @@ bool same_evaluation(const EvaluationRow& stored, const EvaluationRow& row) {
 
 }  // namespace
 
-std::int64_t Store::insert_study(const std::string& spec_json, std::uint64_t maxeval) {
+std::int64_t SqliteStore::insert_study(const std::string& spec_json, std::uint64_t maxeval) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   std::int64_t id = 0;
@@ -42,29 +41,16 @@ std::int64_t Store::insert_study(const std::string& spec_json, std::uint64_t max
   return id;
 }
 
-std::optional<StudyRow> Store::claim_study(const std::string& worker) {
+std::optional<StudyRow> SqliteStore::claim_study(const std::string& worker) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
-  std::optional<StudyRow> claimed;
-  {
-    auto claim = connection->prepare(
-        std::string("UPDATE studies SET state = 'running', attempts = attempts + 1, worker = ?1, "
-                    "started_ms = ?2 "
-                    "WHERE id = (SELECT id FROM studies WHERE state = 'queued' ORDER BY id "
-                    "LIMIT 1) RETURNING ") +
-        kStudyColumns);
-    claim->bind(1, worker).bind(2, now_ms());
-    if (claim->step()) claimed = read_study(*claim);
-  }
+  std::optional<StudyRow> claimed =
+      claim_oldest<StudyRow>(*connection, kStudiesTable, worker, read_study);
   transaction.commit();
   return claimed;
 }
 
-std::vector<EvaluationRow> Store::evaluations(std::int64_t study_id) {
-  return evaluations_after(study_id, -1, std::numeric_limits<std::uint64_t>::max());
-}
-
-std::vector<EvaluationRow> Store::evaluations_after(std::int64_t study_id, std::int64_t after,
+std::vector<EvaluationRow> SqliteStore::evaluations_after(std::int64_t study_id, std::int64_t after,
                                                     std::uint64_t limit) {
   auto connection = impl_->pool.acquire();
   auto query = connection->prepare(std::string("SELECT ") + kEvaluationColumns +
@@ -77,7 +63,7 @@ std::vector<EvaluationRow> Store::evaluations_after(std::int64_t study_id, std::
   return rows;
 }
 
-void Store::append_evaluation(std::int64_t study_id, const EvaluationRow& row,
+void SqliteStore::append_evaluation(std::int64_t study_id, const EvaluationRow& row,
                               std::optional<double> best_objective, const std::string& best_json) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
@@ -131,7 +117,7 @@ void Store::append_evaluation(std::int64_t study_id, const EvaluationRow& row,
   transaction.commit();
 }
 
-void Store::discard_evaluations_from(std::int64_t study_id, std::uint64_t index) {
+void SqliteStore::discard_evaluations_from(std::int64_t study_id, std::uint64_t index) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   {
@@ -148,92 +134,43 @@ void Store::discard_evaluations_from(std::int64_t study_id, std::uint64_t index)
   transaction.commit();
 }
 
-bool Store::finish_study(std::int64_t id, const std::string& worker, const StudyOutcome& outcome) {
+bool SqliteStore::finish_study(std::int64_t id, const std::string& worker,
+                               const StudyOutcome& outcome) {
   if (!is_final(outcome.state)) {
     throw std::logic_error("finish_study: the outcome must be succeeded, failed or cancelled");
   }
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
-  {
-    auto finish = connection->prepare(
-        "UPDATE studies SET state = ?3, finished_ms = ?4, result_json = ?5, error = ?6, "
-        "error_field = ?7 WHERE id = ?1 AND state = 'running' AND worker = ?2");
-    finish->bind(1, id)
-        .bind(2, worker)
-        .bind(3, to_string(outcome.state))
-        .bind(4, now_ms())
-        .bind(5, outcome.result_json)
-        .bind(6, outcome.error)
-        .bind(7, outcome.error_field)
-        .run();
+  if (finish_unit(*connection, kStudiesTable, id, worker, outcome) == Finished::NotHeld) {
+    return false;
   }
-  if (connection->changes() == 0) return false;
   transaction.commit();
   return true;
 }
 
-bool Store::release_study(std::int64_t id, const std::string& worker) {
+bool SqliteStore::release_study(std::int64_t id, const std::string& worker) {
   auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  {
-    // A stop is not a failure: the attempt is given back. A study whose
-    // cancel was requested ends cancelled instead of waiting for a restart.
-    auto release = connection->prepare(
-        "UPDATE studies SET "
-        "state = CASE WHEN cancel_requested THEN 'cancelled' ELSE 'queued' END, "
-        "attempts = CASE WHEN cancel_requested THEN attempts ELSE MAX(attempts - 1, 0) END, "
-        "worker = CASE WHEN cancel_requested THEN worker ELSE '' END, "
-        "started_ms = CASE WHEN cancel_requested THEN started_ms ELSE 0 END, "
-        "finished_ms = CASE WHEN cancel_requested THEN ?3 ELSE 0 END "
-        "WHERE id = ?1 AND state = 'running' AND worker = ?2");
-    release->bind(1, id).bind(2, worker).bind(3, now_ms()).run();
-  }
-  if (connection->changes() == 0) return false;
-  transaction.commit();
-  return true;
+  return release_unit(*connection, kStudiesTable, id, worker);
 }
 
-bool Store::study_cancel_requested(std::int64_t id) {
+bool SqliteStore::study_cancel_requested(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  auto query = connection->prepare("SELECT cancel_requested FROM studies WHERE id = ?1");
-  query->bind(1, id);
-  return query->step() && query->column_int(0) != 0;
+  return cancel_requested(*connection, kStudiesTable, id);
 }
 
-std::optional<StudyRow> Store::study(std::int64_t id) {
+std::optional<StudyRow> SqliteStore::study(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  auto query =
-      connection->prepare(std::string("SELECT ") + kStudyColumns + " FROM studies WHERE id = ?1");
-  query->bind(1, id);
-  if (!query->step()) return std::nullopt;
-  return read_study(*query);
+  return read_by_id<StudyRow>(*connection, "studies", kStudyColumns, id, read_study);
 }
 
-PageOf<StudyRow> Store::studies(std::optional<State> state, Page page) {
+PageOf<StudyRow> SqliteStore::studies(std::optional<State> state, Page page) {
   auto connection = impl_->pool.acquire();
-  sqlite::Transaction snapshot(*connection, sqlite::Transaction::Mode::Deferred);
-  PageOf<StudyRow> result;
-  const std::string where = state ? " WHERE state = ?1" : "";
-  {
-    auto query = connection->prepare(std::string("SELECT ") + kStudyColumns + " FROM studies" +
-                                     where + " ORDER BY id DESC LIMIT ?2 OFFSET ?3");
-    if (state) query->bind(1, to_string(*state));
-    query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
-    while (query->step()) result.items.push_back(read_study(*query));
-  }
-  {
-    auto count = connection->prepare("SELECT COUNT(*) FROM studies" + where);
-    if (state) count->bind(1, to_string(*state));
-    count->step();
-    result.total = count->column_uint64(0);
-  }
-  snapshot.commit();
-  return result;
+  return read_page<StudyRow>(*connection, "studies", kStudyColumns, state, page, read_study);
 }
 
-CancelResult Store::cancel_study(std::int64_t id) {
+CancelResult SqliteStore::cancel_study(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  return cancel_unit(*connection, "studies", id);
+  return cancel_unit(*connection, kStudiesTable, id);
 }
 
 }  // namespace floatarm::server::store

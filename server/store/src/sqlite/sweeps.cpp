@@ -4,12 +4,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "rows.hpp"
-#include "store_impl.hpp"
+#include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
 
-std::int64_t Store::insert_sweep(const std::string& spec_json,
+std::int64_t SqliteStore::insert_sweep(const std::string& spec_json,
                                  const std::vector<NewPoint>& points) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
@@ -44,7 +43,7 @@ std::int64_t Store::insert_sweep(const std::string& spec_json,
   return id;
 }
 
-std::vector<std::int64_t> Store::sweeps_with_queued_points() {
+std::vector<std::int64_t> SqliteStore::sweeps_with_queued_points() {
   auto connection = impl_->pool.acquire();
   auto query = connection->prepare(
       "SELECT id FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
@@ -55,7 +54,7 @@ std::vector<std::int64_t> Store::sweeps_with_queued_points() {
 }
 
 // Claims and results share their transaction with concurrent writers (group commit).
-std::optional<PointRow> Store::claim_point(std::int64_t sweep_id, const std::string& worker) {
+std::optional<PointRow> SqliteStore::claim_point(std::int64_t sweep_id, const std::string& worker) {
   return impl_->writes.run([&](sqlite::Connection& connection) -> std::optional<PointRow> {
     const TimeMs now = now_ms();
     std::optional<PointRow> claimed;
@@ -85,7 +84,7 @@ std::optional<PointRow> Store::claim_point(std::int64_t sweep_id, const std::str
   });
 }
 
-std::uint64_t Store::finish_points(std::int64_t sweep_id, const std::string& worker,
+std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::string& worker,
                                    const std::vector<PointOutcome>& outcomes) {
   for (const PointOutcome& outcome : outcomes) {
     if (outcome.state != State::Succeeded && outcome.state != State::Failed) {
@@ -137,7 +136,7 @@ std::uint64_t Store::finish_points(std::int64_t sweep_id, const std::string& wor
   });
 }
 
-CancelResult Store::cancel_sweep(std::int64_t id) {
+CancelResult SqliteStore::cancel_sweep(std::int64_t id) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   CancelResult result;

@@ -1,0 +1,176 @@
+#pragma once
+// What the store holds, as plain structs: the states every kind of work goes
+// through, and the rows and outcomes of jobs, sweeps with their points, and
+// studies with their evaluations. Specs and results are text the codec wrote;
+// the store knows no JSON schema.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace floatarm::server::store {
+
+// One lifecycle for every unit of work (a job, a sweep point, a study):
+// queued -> running (claimed by one worker) -> succeeded | failed | cancelled.
+// A sweep is running from its first claimed point and final when no point is left.
+enum class State { Queued, Running, Succeeded, Failed, Cancelled };
+std::string_view to_string(State state);  // "queued", "running", ...
+std::optional<State> state_from_string(std::string_view text);
+bool is_final(State state);  // succeeded, failed or cancelled
+
+// Milliseconds since the Unix epoch, UTC (0 = not yet).
+using TimeMs = std::int64_t;
+TimeMs now_ms();
+
+struct Page {
+  std::uint64_t limit = 100;
+  std::uint64_t offset = 0;
+};
+
+template <class Row>
+struct PageOf {
+  std::vector<Row> items;
+  std::uint64_t total = 0;  // rows matching the filter, ignoring the page
+};
+
+// ---------------------------------------------------------------- the lifecycle
+// What every claimable unit of work (a job, a study) records of its lifecycle.
+struct UnitRow {
+  std::int64_t id = 0;
+  State state = State::Queued;
+  std::string spec_json;
+  TimeMs created_ms = 0, started_ms = 0, finished_ms = 0;
+  int attempts = 0;    // claims so far
+  std::string worker;  // who holds or last held it ("" before the first claim)
+  bool cancel_requested = false;
+  std::string error;        // failed: why
+  std::string error_field;  // failed with a SpecError: its field
+  std::string result_json;  // once finished (a job: succeeded; a study: also cancelled)
+};
+
+// How a worker's run of a unit ended.
+struct UnitOutcome {
+  State state = State::Succeeded;
+  std::string error, error_field;
+  std::string result_json;
+};
+
+struct CancelResult {
+  bool found = false;
+  State state = State::Queued;  // the state after the call
+  bool conflict = false;        // it had already finished: nothing changed
+};
+
+// ---------------------------------------------------------------- jobs
+struct JobRow : UnitRow {
+  std::string summary_json;  // succeeded: short summary (list views); "" otherwise
+};
+
+// Succeeded or Failed; a job whose cancel was requested ends cancelled instead.
+struct JobOutcome : UnitOutcome {
+  std::string summary_json;
+  std::string trajectory_json;  // stored in its own table; "" = none
+};
+
+struct Admission {
+  std::optional<std::int64_t> id;  // empty: refused, the queue is full
+  std::uint64_t queued = 0;        // units queued when it was decided
+};
+
+// ---------------------------------------------------------------- sweeps
+struct PointCounts {
+  std::uint64_t queued = 0, running = 0, succeeded = 0, failed = 0, cancelled = 0;
+  std::uint64_t total() const { return queued + running + succeeded + failed + cancelled; }
+};
+
+struct SweepRow {
+  std::int64_t id = 0;
+  State state = State::Queued;  // running from the first claim; final when no point is left
+  std::string spec_json;
+  std::uint64_t total_points = 0;
+  TimeMs created_ms = 0, started_ms = 0, finished_ms = 0;
+  bool cancel_requested = false;
+  PointCounts counts;  // consistent with the point rows (same transaction)
+};
+
+// What a sweep point is, known at submission (filter columns).
+struct NewPoint {
+  std::uint64_t index = 0;
+  double mass_ratio = 0.0;
+  double target_x_m = 0.0, target_y_m = 0.0, target_z_m = 0.0;
+  int schedule_index = -1;  // into axes.schedules; -1 = the base schedule
+};
+
+// The summary of a finished point: enough to rebuild the study layer's
+// aggregates (errors after each movement, termination, indices).
+struct PointSummary {
+  std::string termination;     // core::to_string(Termination), "" when failed
+  double final_error_m = 0.0;  // may be NaN/inf (stored as NULL, read back as NaN)
+  std::string errors_cm_json;  // JSON array: error after each movement, cm (NaN -> null)
+  std::string movements_json;  // JSON array of per-movement details the aggregates need
+  int servos = 0;
+  int num_updates = 0;
+  double energy_J = 0.0;
+  double wall_time_s = 0.0;
+  bool cached = false;
+};
+
+struct PointRow {
+  std::int64_t sweep_id = 0;
+  std::uint64_t index = 0;
+  State state = State::Queued;
+  int attempts = 0;
+  std::string worker;
+  NewPoint point;
+  std::string error, error_field;  // failed
+  PointSummary summary;            // succeeded
+  TimeMs started_ms = 0, finished_ms = 0;
+};
+
+struct PointOutcome {
+  std::uint64_t index = 0;
+  State state = State::Succeeded;  // Succeeded or Failed
+  std::string error, error_field;
+  PointSummary summary;
+};
+
+struct PointFilter {
+  std::optional<State> state;
+  std::optional<double> mass_ratio;  // matched within 1e-9 relative
+  std::optional<double> target_x_m;  // matched within 1e-9 m
+  std::optional<double> target_y_m;
+  std::optional<int> schedule_index;
+};
+
+// ---------------------------------------------------------------- studies
+struct StudyRow : UnitRow {
+  std::uint64_t evaluations = 0;  // rows in its evaluation table
+  std::uint64_t maxeval = 0;      // from the spec, for progress
+  std::optional<double> best_objective;
+  std::string best_json;  // the best evaluation so far, "" = none
+};
+
+// Succeeded, Failed or Cancelled (the run saw the cancel; its partial result is kept).
+using StudyOutcome = UnitOutcome;
+
+struct EvaluationRow {
+  std::uint64_t index = 0;
+  int phase = 0;
+  std::string coefficients_json;  // JSON array, the study's coefficient order
+  double objective = 0.0;
+  std::string components_json;
+  double wall_time_s = 0.0;
+  bool failed = false;
+  std::string message;
+};
+
+// ---------------------------------------------------------------- recovery
+struct RecoveryReport {
+  std::uint64_t jobs_requeued = 0, jobs_abandoned = 0;
+  std::uint64_t points_requeued = 0, points_abandoned = 0;
+  std::uint64_t studies_requeued = 0, studies_abandoned = 0;
+};
+
+}  // namespace floatarm::server::store

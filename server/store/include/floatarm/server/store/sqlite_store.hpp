@@ -1,0 +1,75 @@
+#pragma once
+// The SQLite backend of the store (store.hpp has the contract): one file in
+// WAL mode (readers never wait for the writer), a pooled connection per
+// calling thread, every write inside an IMMEDIATE transaction. The frequent
+// small writes (submitting a job, claiming and finishing jobs and points) are
+// group-committed: the store's writer thread puts the ones that arrive
+// together into one transaction, each in its own savepoint, and each call
+// returns once its transaction is committed (src/sqlite/group_commit.hpp).
+
+#include <memory>
+#include <string>
+
+#include "floatarm/server/store/store.hpp"
+
+namespace floatarm::server::store {
+
+class SqliteStore final : public Store {
+ public:
+  // Opens (creating the file and its folder if needed) and migrates to the
+  // latest schema version. Throws std::runtime_error naming the file.
+  explicit SqliteStore(std::string path);
+  ~SqliteStore() override;
+  SqliteStore(const SqliteStore&) = delete;
+  SqliteStore& operator=(const SqliteStore&) = delete;
+
+  const std::string& path() const;
+  std::string location() const override;
+  int schema_version() const override;
+
+  RecoveryReport recover(int max_attempts) override;
+  std::uint64_t queued_units() override;
+  std::uint64_t running_units() override;
+
+  Admission admit_job(const std::string& spec_json, std::uint64_t queue_limit) override;
+  std::optional<JobRow> claim_job(const std::string& worker) override;
+  bool finish_job(std::int64_t id, const std::string& worker, const JobOutcome& outcome) override;
+  std::optional<JobRow> job(std::int64_t id) override;
+  PageOf<JobRow> jobs(std::optional<State> state, Page page) override;
+  std::optional<std::string> job_trajectory(std::int64_t id) override;
+  CancelResult cancel_job(std::int64_t id) override;
+
+  std::int64_t insert_sweep(const std::string& spec_json,
+                            const std::vector<NewPoint>& points) override;
+  std::vector<std::int64_t> sweeps_with_queued_points() override;
+  std::optional<PointRow> claim_point(std::int64_t sweep_id, const std::string& worker) override;
+  std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,
+                              const std::vector<PointOutcome>& outcomes) override;
+  std::optional<SweepRow> sweep(std::int64_t id) override;
+  PageOf<SweepRow> sweeps(std::optional<State> state, Page page) override;
+  PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter, Page page) override;
+  std::vector<PointRow> finished_points(std::int64_t sweep_id) override;
+  CancelResult cancel_sweep(std::int64_t id) override;
+
+  std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval) override;
+  std::optional<StudyRow> claim_study(const std::string& worker) override;
+  std::vector<EvaluationRow> evaluations_after(std::int64_t study_id, std::int64_t after,
+                                               std::uint64_t limit) override;
+  void append_evaluation(std::int64_t study_id, const EvaluationRow& row,
+                         std::optional<double> best_objective,
+                         const std::string& best_json) override;
+  void discard_evaluations_from(std::int64_t study_id, std::uint64_t index) override;
+  bool finish_study(std::int64_t id, const std::string& worker,
+                    const StudyOutcome& outcome) override;
+  bool release_study(std::int64_t id, const std::string& worker) override;
+  bool study_cancel_requested(std::int64_t id) override;
+  std::optional<StudyRow> study(std::int64_t id) override;
+  PageOf<StudyRow> studies(std::optional<State> state, Page page) override;
+  CancelResult cancel_study(std::int64_t id) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace floatarm::server::store

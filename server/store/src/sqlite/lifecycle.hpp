@@ -1,0 +1,120 @@
+#pragma once
+// The lifecycle jobs and studies share (rows.hpp: queued -> running -> final),
+// written once over a table's description: claiming the oldest queued unit,
+// reading one or a page, finishing under the claiming worker, cancelling,
+// releasing and recovering. Each runs inside the caller's transaction.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "floatarm/server/store/rows.hpp"
+#include "sqlite_connection.hpp"
+
+namespace floatarm::server::store {
+
+// Page values as SQLite's signed integers (a limit past INT64_MAX means "all").
+std::int64_t sql_limit(const Page& page);
+std::int64_t sql_offset(const Page& page);
+
+// "abandoned after N attempts (the server stopped while it ran)" as SQL, for
+// units and sweep points alike.
+inline constexpr const char* kAbandonedErrorSql =
+    "'abandoned after ' || attempts || ' attempts (the server stopped while it ran)'";
+
+// A table of units: its name (never user input) and the column lists its
+// reader expects (columns.hpp).
+struct UnitTable {
+  const char* name;
+  const char* columns;       // a whole row
+  const char* list_columns;  // a row as lists show it (may leave large columns out)
+  // A run that returns after its cancel was requested ends cancelled and its
+  // outcome is dropped (jobs); otherwise the run saw the request itself and
+  // its outcome stands (studies end cancelled with their partial result).
+  bool cancel_drops_outcome;
+};
+
+template <class Row>
+using ReadRow = Row (*)(const sqlite::Statement&);
+
+// The oldest queued unit becomes running under `worker`: one statement, so
+// the row chosen is the row changed and two workers never hold the same unit.
+template <class Row>
+std::optional<Row> claim_oldest(sqlite::Connection& connection, const UnitTable& table,
+                                const std::string& worker, ReadRow<Row> read) {
+  auto claim = connection.prepare(
+      std::string("UPDATE ") + table.name +
+      " SET state = 'running', attempts = attempts + 1, worker = ?1, started_ms = ?2 "
+      "WHERE id = (SELECT id FROM " + table.name +
+      " WHERE state = 'queued' ORDER BY id LIMIT 1) RETURNING " + table.columns);
+  claim->bind(1, worker).bind(2, now_ms());
+  if (!claim->step()) return std::nullopt;
+  return read(*claim);
+}
+
+template <class Row>
+std::optional<Row> read_by_id(sqlite::Connection& connection, const char* table,
+                              const char* columns, std::int64_t id, ReadRow<Row> read) {
+  auto query = connection.prepare(std::string("SELECT ") + columns + " FROM " + table +
+                                  " WHERE id = ?1");
+  query->bind(1, id);
+  if (!query->step()) return std::nullopt;
+  return read(*query);
+}
+
+// Newest first, in one read transaction: the page and the total come from
+// the same snapshot. Serves sweeps too (they have id and state).
+template <class Row>
+PageOf<Row> read_page(sqlite::Connection& connection, const char* table, const char* columns,
+                      std::optional<State> state, Page page, ReadRow<Row> read) {
+  sqlite::Transaction snapshot(connection, sqlite::Transaction::Mode::Deferred);
+  PageOf<Row> result;
+  const std::string where = state ? " WHERE state = ?1" : "";
+  {
+    auto query = connection.prepare(std::string("SELECT ") + columns + " FROM " + table + where +
+                                    " ORDER BY id DESC LIMIT ?2 OFFSET ?3");
+    if (state) query->bind(1, to_string(*state));
+    query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
+    while (query->step()) result.items.push_back(read(*query));
+  }
+  {
+    auto count = connection.prepare(std::string("SELECT COUNT(*) FROM ") + table + where);
+    if (state) count->bind(1, to_string(*state));
+    count->step();
+    result.total = count->column_uint64(0);
+  }
+  snapshot.commit();
+  return result;
+}
+
+// How finish_unit left the unit.
+enum class Finished {
+  NotHeld,      // not running under that worker: nothing changed
+  Cancelled,    // its cancel was requested and the table drops the outcome
+  WithOutcome,  // the outcome is written (state, error, result_json)
+};
+
+// Ends a unit running under `worker` with `outcome`, in the caller's
+// transaction. The caller writes what only its kind has (a job's summary and
+// trajectory) when the result is WithOutcome.
+Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
+                     const std::string& worker, const UnitOutcome& outcome);
+
+// Queued -> cancelled at once; running -> cancel_requested, which the worker
+// honours when it finishes; final -> a conflict, nothing changed.
+CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id);
+
+// A unit interrupted by a clean shutdown: back to queued with this attempt not
+// counted (it did not fail), or cancelled if its cancel was requested.
+bool release_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
+                  const std::string& worker);
+
+bool cancel_requested(sqlite::Connection& connection, const UnitTable& table, std::int64_t id);
+
+// Start-up recovery of the table's units left running by a stopped process.
+struct Moved {
+  std::uint64_t requeued = 0, abandoned = 0;
+};
+Moved recover_units(sqlite::Connection& connection, const UnitTable& table, int max_attempts,
+                    TimeMs now);
+
+}  // namespace floatarm::server::store
