@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,34 @@ std::vector<NewPoint> grid_100k() {
   return points;
 }
 
+// A point's stored result as the codec writes it (a scenario result without
+// trajectory, compact): two movements of a paper-default run with their
+// update instants, about 1.2 kB, the size the workers write.
+std::string result_document() {
+  std::ostringstream out;
+  out << R"({"termination":"reached","termination_movement":1,"message":"",)"
+      << R"("errors_cm":[18.177073290027863,0.38999746427776816],"final_error_m":0.003899974642777682,)"
+      << R"("servos":1,"num_updates":21,"energy_J":24.458732623678177,)"
+      << R"("base":{"final_displacement_m":0.575086847254375,"max_displacement_m":0.575086847254375,)"
+      << R"("final_rotation_rad":1.668599860889731,"max_rotation_rad":1.668599860889731,)"
+      << R"("peak_linear_acceleration_m_s2":0.1329364922873935,)"
+      << R"("peak_angular_acceleration_rad_s2":0.19730605231921966},"simulated_time_s":36.0,)"
+      << R"("movements":[)";
+  out.precision(17);
+  for (int m = 0; m < 2; ++m) {
+    const int updates = m == 0 ? 12 : 9;
+    out << (m ? "," : "") << R"({"index":)" << m << R"(,"servo":)" << (m ? "true" : "false")
+        << R"(,"start_time_s":)" << 30 * m << R"(,"duration_s":30.0,"completed":true,)"
+        << R"("error_m":0.18177073290027865,"error_cm":18.177073290027863,"eoc":false,)"
+        << R"("delta_e_percent":74.99999999999999,"num_updates":)" << updates
+        << R"(,"update_times_s":[)";
+    for (int u = 0; u < updates; ++u) out << (u ? "," : "") << 17.935 + 0.9 * u + 30.0 * m;
+    out << R"(],"energy_J":23.96153414863655})";
+  }
+  out << "]}";
+  return out.str();
+}
+
 PointOutcome outcome_for(std::uint64_t index) {
   PointOutcome outcome;
   outcome.index = index;
@@ -92,16 +121,8 @@ PointOutcome outcome_for(std::uint64_t index) {
     return outcome;
   }
   outcome.state = State::Succeeded;
-  outcome.summary.termination = "converged";
-  outcome.summary.final_error_m = 1.2e-3;
-  outcome.summary.errors_cm_json = "[12.5,1.03,0.12]";
-  outcome.summary.movements_json =
-      "[{\"duration_s\":30,\"error_m\":0.125},{\"duration_s\":6,\"error_m\":0.0103},"
-      "{\"duration_s\":6,\"error_m\":0.0012}]";
-  outcome.summary.servos = 2;
-  outcome.summary.num_updates = 7;
-  outcome.summary.energy_J = 3.75;
-  outcome.summary.wall_time_s = 0.012;
+  outcome.result_json = result_document();
+  outcome.wall_time_s = 0.012;
   return outcome;
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "floatarm/core/scenario_runner.hpp"
@@ -142,6 +143,80 @@ TEST(JsonScenario, ResultCarriesTheIndicesAndTheTrajectoryCsvHasOneRowPerSample)
   const std::string text = csv.str();
   EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), result.trajectory.size() + 1);
   EXPECT_EQ(text.rfind("time_s,movement,base_x_m,base_y_m,base_phi_rad,joint0_q_desired_rad", 0), 0u);
+}
+
+// Every member of a result, compared with a NaN equal to a NaN.
+void expect_same_number(double a, double b, const std::string& what) {
+  if (std::isnan(a)) {
+    EXPECT_TRUE(std::isnan(b)) << what;
+  } else {
+    EXPECT_EQ(a, b) << what;
+  }
+}
+
+void expect_same_result(const core::ScenarioResult& a, const core::ScenarioResult& b) {
+  EXPECT_EQ(a.termination, b.termination);
+  EXPECT_EQ(a.termination_movement, b.termination_movement);
+  EXPECT_EQ(a.message, b.message);
+  expect_same_number(a.final_error_m, b.final_error_m, "final_error_m");
+  expect_same_number(a.energy_J, b.energy_J, "energy_J");
+  EXPECT_EQ(a.num_updates, b.num_updates);
+  expect_same_number(a.base.final_displacement_m, b.base.final_displacement_m, "base");
+  expect_same_number(a.base.max_displacement_m, b.base.max_displacement_m, "base");
+  expect_same_number(a.base.final_rotation_rad, b.base.final_rotation_rad, "base");
+  expect_same_number(a.base.max_rotation_rad, b.base.max_rotation_rad, "base");
+  expect_same_number(a.base.peak_linear_acceleration_m_s2, b.base.peak_linear_acceleration_m_s2,
+                     "base");
+  expect_same_number(a.base.peak_angular_acceleration_rad_s2,
+                     b.base.peak_angular_acceleration_rad_s2, "base");
+  expect_same_number(a.simulated_time_s, b.simulated_time_s, "simulated_time_s");
+  ASSERT_EQ(a.movements.size(), b.movements.size());
+  for (std::size_t i = 0; i < a.movements.size(); ++i) {
+    const core::MovementResult &m = a.movements[i], &n = b.movements[i];
+    EXPECT_EQ(m.index, n.index);
+    expect_same_number(m.start_time_s, n.start_time_s, "start_time_s");
+    expect_same_number(m.duration_s, n.duration_s, "duration_s");
+    expect_same_number(m.error_m, n.error_m, "error_m");
+    EXPECT_EQ(m.completed, n.completed);
+    EXPECT_EQ(m.eoc, n.eoc);
+    expect_same_number(m.delta_e_percent, n.delta_e_percent, "delta_e_percent");
+    EXPECT_EQ(m.update_times_s, n.update_times_s);
+    expect_same_number(m.energy_J, n.energy_J, "energy_J");
+  }
+  EXPECT_EQ(a.errors_cm().size(), b.errors_cm().size());
+  EXPECT_EQ(a.servos(), b.servos());
+}
+
+TEST(JsonScenario, AStoredResultReadsBackWhole) {
+  // Servoing with EOC, a reached target and one outside the workspace (a
+  // movement that did not complete, NaN error): every member is exercised.
+  for (const char* text :
+       {R"({"target_m": [1, 1], "movement_time_s": 8, "eoc": {"mode": "always"},
+            "servoing": {"max_servos": 2, "movement_time_s": 3}})",
+        R"({"target_m": [5, 0], "movement_time_s": 5})"}) {
+    const core::ScenarioResult result = core::run_scenario(parse(text));
+    const std::string stored = scenario_result_to_json(result, false).dump();
+    const core::ScenarioResult back = scenario_result_from_json(parse_json(stored));
+    expect_same_result(result, back);
+    // Written again, the document is the same text.
+    EXPECT_EQ(scenario_result_to_json(back, false).dump(), stored);
+  }
+}
+
+TEST(JsonScenario, AStoredResultFromAnOlderVersionKeepsDefaultsForWhatItLacks) {
+  const core::ScenarioResult r = scenario_result_from_json(parse_json(
+      R"({"termination": "max_servos", "final_error_m": null, "num_updates": 7, "energy_J": 2.5,
+          "movements": [{"error_m": 0.25, "completed": true, "updates": 7, "energy_J": 2.5}]})"));
+  EXPECT_EQ(r.termination, core::Termination::MaxServos);
+  EXPECT_TRUE(std::isnan(r.final_error_m));
+  EXPECT_EQ(r.num_updates, 7);
+  ASSERT_EQ(r.movements.size(), 1u);
+  EXPECT_EQ(r.movements[0].error_m, 0.25);
+  EXPECT_TRUE(r.movements[0].completed);
+  EXPECT_TRUE(r.movements[0].update_times_s.empty());
+  EXPECT_EQ(r.errors_cm(), std::vector<double>{25.0});
+  EXPECT_THROW(scenario_result_from_json(parse_json(R"({"termination": "lost"})")),
+               core::SpecError);
 }
 
 TEST(JsonSchedule, RoundTripsEverySchedule) {

@@ -1,4 +1,4 @@
-// A sweep point stored as its summary and read back must give the study
+// A sweep point stored as its result document and read back must give the study
 // layer's aggregates exactly as the in-memory results do: the API's
 // aggregates are then the CLI's.
 
@@ -31,7 +31,9 @@ store::PointRow stored_row(const store::PointOutcome& outcome) {
   row.state = outcome.state;
   row.error = outcome.error;
   row.error_field = outcome.error_field;
-  row.summary = outcome.summary;
+  row.result_json = outcome.result_json;
+  row.wall_time_s = outcome.wall_time_s;
+  row.cached = outcome.cached;
   return row;
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "migrations.hpp"
 #include "store_test_support.hpp"
 
 namespace floatarm::server::store {
@@ -73,6 +74,71 @@ TEST(StoreMigrations, AFileFromNewerCodeIsRefused) {
         << message;
     EXPECT_NE(message.find(path), std::string::npos) << message;
   }
+}
+
+// One text value from a query on its own connection.
+std::string query_text(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* stmt = nullptr;
+  std::string value = "<no row>";
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr) == SQLITE_OK &&
+      sqlite3_step(stmt) == SQLITE_ROW) {
+    const unsigned char* text = sqlite3_column_text(stmt, 0);
+    value = text ? reinterpret_cast<const char*>(text) : "<null>";
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return value;
+}
+
+TEST(StoreMigrations, AVersionOneFileIsMigratedWithItsPointsRewrittenAsDocuments) {
+  TempFolder folder;
+  const std::string path = folder.file("version-1.db");
+  // A file as version 1 wrote it: its schema, a sweep and three points.
+  testing::exec_sql(path, migrations()[0] + "PRAGMA user_version = 1;");
+  testing::exec_sql(
+      path,
+      "INSERT INTO sweeps (id, spec_json, total_points, created_ms, succeeded, failed, queued) "
+      "VALUES (1, '{}', 3, 1, 1, 1, 1);"
+      "INSERT INTO sweep_points (sweep_id, point_index, mass_ratio, target_x_m, target_y_m, "
+      "target_z_m, schedule_index, state, termination, final_error_m, errors_cm_json, "
+      "movements_json, servos, num_updates, energy_j, wall_time_s, cached) VALUES "
+      "(1, 0, 3, 0.5, 1, 0, -1, 'succeeded', 'max_servos', 0.1 + 0.2, '[61.0,30.5]', "
+      "'[{\"error_m\":0.61,\"completed\":true,\"updates\":14,\"energy_J\":548.25},"
+      "{\"error_m\":0.305,\"completed\":true,\"updates\":3,\"energy_J\":1.5}]', 1, 17, "
+      "NULL, 0.25, 1),"
+      "(1, 1, 3, 1.5, 1, 0, -1, 'failed', '', NULL, '', '', 0, 0, NULL, NULL, 0),"
+      "(1, 2, 3, 2.5, 1, 0, -1, 'queued', '', NULL, '', '', 0, 0, NULL, NULL, 0);");
+  {
+    SqliteStore store(path);
+    EXPECT_EQ(store.schema_version(), latest_schema_version());
+    const auto page = store.points(1, PointFilter{}, Page{10, 0});
+    ASSERT_EQ(page.items.size(), 3u);
+    EXPECT_DOUBLE_EQ(page.items[0].wall_time_s, 0.25);
+    EXPECT_TRUE(page.items[0].cached);
+    EXPECT_EQ(page.items[1].result_json, "") << "a failed point has no result";
+    EXPECT_EQ(page.items[2].result_json, "");
+    EXPECT_EQ(page.items[0].point.target_x_m, 0.5);
+  }
+  const std::string point0 = "(SELECT result_json FROM sweep_points WHERE point_index = 0)";
+  EXPECT_EQ(query_text(path, "SELECT json_valid(" + point0 + ")"), "1");
+  EXPECT_EQ(query_text(path, "SELECT json_extract(" + point0 + ", '$.termination')"),
+            "max_servos");
+  // Every digit of a double survives: 0.1 + 0.2 is not 0.3.
+  EXPECT_EQ(testing::query_int(path, "SELECT json_extract(" + point0 +
+                                         ", '$.final_error_m') = 0.1 + 0.2"),
+            1);
+  EXPECT_EQ(query_text(path, "SELECT json_type(" + point0 + ", '$.energy_J')"), "null");
+  EXPECT_EQ(testing::query_int(path, "SELECT json_extract(" + point0 + ", '$.num_updates')"),
+            17);
+  EXPECT_EQ(testing::query_int(path, "SELECT json_extract(" + point0 + ", '$.servos')"), 1);
+  EXPECT_EQ(query_text(path, "SELECT json_extract(" + point0 + ", '$.movements[1].error_m')"),
+            "0.305");
+  // The projection's columns are gone.
+  EXPECT_EQ(testing::query_int(path, "SELECT COUNT(*) FROM pragma_table_info('sweep_points') "
+                                     "WHERE name IN ('termination', 'movements_json', 'energy_j')"),
+            0);
 }
 
 TEST(StoreMigrations, AnUnwritablePathIsAnErrorNamingIt) {

@@ -121,15 +121,11 @@ inline PointOutcome succeeded_outcome(std::uint64_t index, double final_error_m)
   PointOutcome outcome;
   outcome.index = index;
   outcome.state = State::Succeeded;
-  outcome.summary.termination = "converged";
-  outcome.summary.final_error_m = final_error_m;
-  outcome.summary.errors_cm_json = "[1.5,0.2]";
-  outcome.summary.movements_json = "[{\"k\":1}]";
-  outcome.summary.servos = 2;
-  outcome.summary.num_updates = 3;
-  outcome.summary.energy_J = 4.25;
-  outcome.summary.wall_time_s = 0.01;
-  outcome.summary.cached = (index % 2) == 0;
+  // The store keeps the codec's document as text; any text will do here.
+  outcome.result_json =
+      "{\"termination\":\"converged\",\"final_error_m\":" + std::to_string(final_error_m) + "}";
+  outcome.wall_time_s = 0.01;
+  outcome.cached = (index % 2) == 0;
   return outcome;
 }
 

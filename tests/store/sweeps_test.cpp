@@ -109,7 +109,8 @@ TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
       failed_outcome(2),
       succeeded_outcome(3, std::numeric_limits<double>::infinity()),
   };
-  batch[1].summary.energy_J = -std::numeric_limits<double>::infinity();
+  batch[1].wall_time_s = -std::numeric_limits<double>::infinity();
+  batch[1].cached = false;
   EXPECT_EQ(store.finish_points(id, "w", batch), 4u);
   EXPECT_TRUE(counters_match_rows(store, id));
   EXPECT_EQ(store.sweep(id)->state, State::Running);
@@ -118,22 +119,19 @@ TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
   ASSERT_EQ(page.items.size(), 6u);
   const PointRow& p0 = page.items[0];
   EXPECT_EQ(p0.state, State::Succeeded);
-  EXPECT_DOUBLE_EQ(p0.summary.final_error_m, 0.002);
-  EXPECT_EQ(p0.summary.termination, "converged");
-  EXPECT_EQ(p0.summary.errors_cm_json, "[1.5,0.2]");
-  EXPECT_EQ(p0.summary.movements_json, "[{\"k\":1}]");
-  EXPECT_EQ(p0.summary.servos, 2);
-  EXPECT_EQ(p0.summary.num_updates, 3);
-  EXPECT_DOUBLE_EQ(p0.summary.energy_J, 4.25);
-  EXPECT_TRUE(p0.summary.cached);
+  // The result is the document given, byte for byte; the columns beside it round-trip.
+  EXPECT_EQ(p0.result_json, batch[0].result_json);
+  EXPECT_DOUBLE_EQ(p0.wall_time_s, 0.01);
+  EXPECT_TRUE(p0.cached);
   EXPECT_GE(p0.finished_ms, p0.started_ms);
-  EXPECT_TRUE(std::isnan(page.items[1].summary.final_error_m));
-  EXPECT_TRUE(std::isnan(page.items[1].summary.energy_J));
-  EXPECT_FALSE(page.items[1].summary.cached);
+  EXPECT_EQ(page.items[1].result_json, batch[1].result_json);
+  EXPECT_TRUE(std::isnan(page.items[1].wall_time_s));
+  EXPECT_FALSE(page.items[1].cached);
   EXPECT_EQ(page.items[2].state, State::Failed);
   EXPECT_EQ(page.items[2].error, "ik failed");
   EXPECT_EQ(page.items[2].error_field, "target");
-  EXPECT_TRUE(std::isnan(page.items[3].summary.final_error_m));
+  EXPECT_EQ(page.items[2].result_json, "");
+  EXPECT_EQ(page.items[3].result_json, batch[3].result_json);
   EXPECT_EQ(page.items[4].state, State::Running);
 
   EXPECT_EQ(store.finish_points(id, "w", {failed_outcome(4), succeeded_outcome(5, 0.0)}), 2u);
@@ -159,7 +157,7 @@ TEST(StoreSweeps, FinishingAgainOrFromAnotherWorkerChangesNothing) {
   EXPECT_EQ(store.finish_points(id, "w1", {succeeded_outcome(2, 0.5)}), 0u) << "still queued";
   const auto page = store.points(id, PointFilter{}, Page{10, 0});
   EXPECT_EQ(page.items[0].state, State::Succeeded);
-  EXPECT_DOUBLE_EQ(page.items[0].summary.final_error_m, 0.5);
+  EXPECT_EQ(page.items[0].result_json, succeeded_outcome(0, 0.5).result_json);
   EXPECT_EQ(page.items[1].state, State::Running);
   EXPECT_EQ(page.items[2].state, State::Queued);
   EXPECT_TRUE(counters_match_rows(store, id));

@@ -1,13 +1,53 @@
 #include <cmath>
+#include <limits>
 
 #include "floatarm/core/robot_model.hpp"
 #include "floatarm/server/codec/csv.hpp"
+#include "floatarm/server/codec/json_reader.hpp"
 #include "floatarm/server/codec/json_scenario.hpp"
 
 namespace floatarm::server::codec {
 namespace {
 
 Json vector_json(const core::VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+// A stored document is read back leniently: a member a document from an
+// older version does not have keeps its default, and null (a non-finite
+// number, JSON having none) is NaN.
+double number_or_nan(const Json& object, const char* key, double fallback = 0.0) {
+  const auto it = object.find(key);
+  if (it == object.end()) return fallback;
+  return it->is_number() ? it->get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+template <class T>
+T value_or(const Json& object, const char* key, T fallback) {
+  const auto it = object.find(key);
+  return it != object.end() && !it->is_null() ? it->get<T>() : fallback;
+}
+
+core::Termination termination_from_json(const Json& value) {
+  return read_enum<core::Termination>(value, "termination",
+                                      {{"reached", core::Termination::Reached},
+                                       {"max_servos", core::Termination::MaxServos},
+                                       {"unreachable", core::Termination::Unreachable},
+                                       {"joint_limit", core::Termination::JointLimit},
+                                       {"numerical_failure", core::Termination::NumericalFailure}});
+}
+
+core::MovementResult movement_from_json(const Json& m, int position) {
+  core::MovementResult out;
+  out.index = value_or(m, "index", position);
+  out.start_time_s = number_or_nan(m, "start_time_s");
+  out.duration_s = number_or_nan(m, "duration_s");
+  out.error_m = number_or_nan(m, "error_m");
+  out.completed = value_or(m, "completed", true);
+  out.eoc = value_or(m, "eoc", false);
+  out.delta_e_percent = number_or_nan(m, "delta_e_percent");
+  out.update_times_s = value_or(m, "update_times_s", std::vector<double>{});
+  out.energy_J = number_or_nan(m, "energy_J");
+  return out;
+}
 
 Json movement_to_json(const core::MovementResult& m) {
   return Json{{"index", m.index},
@@ -61,6 +101,35 @@ Json scenario_result_to_json(const core::ScenarioResult& r, bool with_trajectory
     out["trajectory"] = samples;
   }
   return out;
+}
+
+core::ScenarioResult scenario_result_from_json(const Json& document) {
+  core::ScenarioResult r;
+  if (!document.is_object()) throw core::SpecError("", "a stored result must be an object");
+  r.termination = termination_from_json(document.at("termination"));
+  r.termination_movement = value_or(document, "termination_movement", 0);
+  r.message = value_or(document, "message", std::string());
+  r.final_error_m = number_or_nan(document, "final_error_m");
+  r.num_updates = value_or(document, "num_updates", 0);
+  r.energy_J = number_or_nan(document, "energy_J");
+  if (const auto base = document.find("base"); base != document.end() && base->is_object()) {
+    r.base.final_displacement_m = number_or_nan(*base, "final_displacement_m");
+    r.base.max_displacement_m = number_or_nan(*base, "max_displacement_m");
+    r.base.final_rotation_rad = number_or_nan(*base, "final_rotation_rad");
+    r.base.max_rotation_rad = number_or_nan(*base, "max_rotation_rad");
+    r.base.peak_linear_acceleration_m_s2 = number_or_nan(*base, "peak_linear_acceleration_m_s2");
+    r.base.peak_angular_acceleration_rad_s2 =
+        number_or_nan(*base, "peak_angular_acceleration_rad_s2");
+  }
+  r.simulated_time_s = number_or_nan(document, "simulated_time_s");
+  if (const auto movements = document.find("movements"); movements != document.end()) {
+    for (std::size_t i = 0; i < movements->size(); ++i) {
+      r.movements.push_back(movement_from_json((*movements)[i], static_cast<int>(i)));
+    }
+  }
+  // errors_cm, servos and each movement's error_cm, servo and num_updates are
+  // derived from the members above, so they are not read.
+  return r;
 }
 
 std::vector<std::string> scenario_trajectory_columns(const core::RobotModel& model) {

@@ -1,5 +1,7 @@
 #include "floatarm/server/service/aggregates_cache.hpp"
 
+#include <algorithm>
+
 #include "floatarm/server/codec/json_sweep_results.hpp"
 #include "floatarm/server/service/point_summary.hpp"
 #include "floatarm/study/aggregates.hpp"
@@ -13,21 +15,23 @@ codec::Json AggregatesCache::get(store::Store& store, SweepGrids& grids, const s
     std::lock_guard lock(mutex_);
     if (const auto it = entries_.find(sweep.id); it != entries_.end()) {
       const Entry& e = it->second;
-      if (e.finished == finished || (!store::is_final(sweep.state) && now - e.computed < kRefresh)) {
+      const auto refresh = std::max<std::chrono::steady_clock::duration>(
+          kRefresh, kRefreshPerComputeTime * e.took);
+      if (e.finished == finished || (!store::is_final(sweep.state) && now - e.computed < refresh)) {
         return e.aggregates;
       }
     }
   }
   const auto grid = grids.get(sweep.id, sweep.spec_json);
   std::vector<study::PointResult> points;
-  const std::vector<store::PointRow> rows = store.finished_points(sweep.id);
-  points.reserve(rows.size());
-  for (const store::PointRow& row : rows) points.push_back(rebuild_point_result(*grid, row));
+  points.reserve(finished);
+  store.visit_finished_points(
+      sweep.id, [&](const store::PointRow& row) { points.push_back(rebuild_point_result(*grid, row)); });
   codec::Json aggregates = codec::aggregates_to_json(study::aggregate(*grid, points));
   aggregates["points_aggregated"] = points.size();
   std::lock_guard lock(mutex_);
   if (entries_.size() >= kCapacity && !entries_.contains(sweep.id)) entries_.erase(entries_.begin());
-  entries_[sweep.id] = Entry{rows.size(), now, aggregates};
+  entries_[sweep.id] = Entry{points.size(), now, std::chrono::steady_clock::now() - now, aggregates};
   return aggregates;
 }
 

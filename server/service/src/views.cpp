@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "floatarm/server/codec/csv.hpp"
+#include "floatarm/server/codec/json_scenario.hpp"
 #include "floatarm/server/codec/json_study.hpp"
 #include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/study/coefficients.hpp"
@@ -19,6 +20,10 @@ using codec::number_or_null;
 
 // Stored JSON text back as a value ("" = null).
 Json stored(const std::string& text) { return text.empty() ? Json(nullptr) : Json::parse(text); }
+
+core::ScenarioResult stored_result(const store::PointRow& row) {
+  return codec::scenario_result_from_json(codec::parse_json(row.result_json));
+}
 
 Json error_json(const std::string& error, const std::string& field) {
   if (error.empty()) return nullptr;
@@ -114,14 +119,16 @@ Json point_json(const store::PointRow& row) {
               {"error", error_json(row.error, row.error_field)},
               {"result", nullptr}};
   if (row.state == store::State::Succeeded) {
-    const store::PointSummary& s = row.summary;
-    out["result"] = {{"termination", s.termination},
-                     {"final_error_m", number_or_null(s.final_error_m)},
-                     {"errors_cm", stored(s.errors_cm_json)},
-                     {"servos", s.servos},
-                     {"num_updates", s.num_updates},
-                     {"energy_J", number_or_null(s.energy_J)},
-                     {"wall_time_s", s.wall_time_s}};
+    const core::ScenarioResult r = stored_result(row);
+    Json errors = Json::array();
+    for (const double e : r.errors_cm()) errors.push_back(number_or_null(e));
+    out["result"] = {{"termination", core::to_string(r.termination)},
+                     {"final_error_m", number_or_null(r.final_error_m)},
+                     {"errors_cm", std::move(errors)},
+                     {"servos", r.servos()},
+                     {"num_updates", r.num_updates},
+                     {"energy_J", number_or_null(r.energy_J)},
+                     {"wall_time_s", row.wall_time_s}};
   }
   return out;
 }
@@ -136,16 +143,16 @@ std::string points_csv(const std::vector<store::PointRow>& rows) {
         << codec::format_number(r.point.target_y_m) << ',' << codec::format_number(r.point.target_z_m) << ','
         << r.point.schedule_index << ',';
     if (r.state == store::State::Succeeded) {
-      const store::PointSummary& s = r.summary;
+      const core::ScenarioResult s = stored_result(r);
       std::string errors;
-      const Json e = stored(s.errors_cm_json);
-      for (std::size_t i = 0; e.is_array() && i < e.size(); ++i) {
-        if (i) errors += ':';
-        errors += e[i].is_number() ? codec::format_number(e[i].get<double>()) : "nan";
+      for (const double e : s.errors_cm()) {
+        if (!errors.empty()) errors += ':';
+        errors += std::isfinite(e) ? codec::format_number(e) : "nan";
       }
-      out << s.termination << ',' << errors << ',' << codec::format_number(s.final_error_m) << ',' << s.servos
-          << ',' << s.num_updates << ',' << codec::format_number(s.energy_J) << ','
-          << codec::format_number(s.wall_time_s) << ",\n";
+      out << core::to_string(s.termination) << ',' << errors << ','
+          << codec::format_number(s.final_error_m) << ',' << s.servos() << ',' << s.num_updates
+          << ',' << codec::format_number(s.energy_J) << ',' << codec::format_number(r.wall_time_s)
+          << ",\n";
     } else {
       out << ",,,,,,," << csv_text(r.error) << '\n';
     }

@@ -16,6 +16,12 @@ std::vector<EvaluationRow> Store::evaluations(std::int64_t study_id) {
   return evaluations_after(study_id, -1, std::numeric_limits<std::uint64_t>::max());
 }
 
+std::vector<PointRow> Store::finished_points(std::int64_t sweep_id) {
+  std::vector<PointRow> rows;
+  visit_finished_points(sweep_id, [&](const PointRow& row) { rows.push_back(row); });
+  return rows;
+}
+
 std::unique_ptr<Store> open_store(const std::string& location) {
   return std::make_unique<SqliteStore>(location);
 }

@@ -68,17 +68,11 @@ PointRow read_point(const sqlite::Statement& s) {
   row.point.schedule_index = s.column_int(9);
   row.error = s.column_text(10);
   row.error_field = s.column_text(11);
-  row.summary.termination = s.column_text(12);
-  row.summary.final_error_m = s.column_double_or_nan(13);
-  row.summary.errors_cm_json = s.column_text(14);
-  row.summary.movements_json = s.column_text(15);
-  row.summary.servos = s.column_int(16);
-  row.summary.num_updates = s.column_int(17);
-  row.summary.energy_J = s.column_double_or_nan(18);
-  row.summary.wall_time_s = s.column_double_or_nan(19);
-  row.summary.cached = s.column_int(20) != 0;
-  row.started_ms = s.column_int64(21);
-  row.finished_ms = s.column_int64(22);
+  row.result_json = s.column_text(12);
+  row.wall_time_s = s.column_double_or_nan(13);
+  row.cached = s.column_int(14) != 0;
+  row.started_ms = s.column_int64(15);
+  row.finished_ms = s.column_int64(16);
   return row;
 }
 

@@ -32,8 +32,7 @@ SweepRow read_sweep(const sqlite::Statement& statement);
 
 inline constexpr const char* kPointColumns =
     "sweep_id, point_index, state, attempts, worker, mass_ratio, target_x_m, target_y_m, "
-    "target_z_m, schedule_index, error, error_field, termination, final_error_m, "
-    "errors_cm_json, movements_json, servos, num_updates, energy_j, wall_time_s, cached, "
+    "target_z_m, schedule_index, error, error_field, result_json, wall_time_s, cached, "
     "started_ms, finished_ms";
 PointRow read_point(const sqlite::Statement& statement);
 

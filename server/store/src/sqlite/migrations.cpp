@@ -149,6 +149,34 @@ CREATE TABLE queue_totals (
 INSERT INTO queue_totals (kind) VALUES ('job'), ('study');
 )sql";
 
+// Migration 2: a sweep point's result is one document, the codec's scenario
+// result (as a job's result_json), instead of a projection into columns
+// (termination, final error, errors, movements, servos, NUM_u, EN_j). Points
+// a version-1 file holds are rewritten into that document from the columns
+// they had; doubles keep all 17 digits (printf's "!" flag), NULL (a
+// non-finite number) becomes null. Their movements keep what version 1 kept
+// of them (error_m, completed, energy_J; the update count as "updates").
+constexpr std::string_view kPointResultDocument = R"sql(
+ALTER TABLE sweep_points ADD COLUMN result_json TEXT NOT NULL DEFAULT '';
+UPDATE sweep_points SET result_json =
+  '{"termination":' || json_quote(termination) ||
+  ',"final_error_m":' ||
+    CASE WHEN final_error_m IS NULL THEN 'null' ELSE printf('%!.17g', final_error_m) END ||
+  ',"servos":' || servos ||
+  ',"num_updates":' || num_updates ||
+  ',"energy_J":' ||
+    CASE WHEN energy_j IS NULL THEN 'null' ELSE printf('%!.17g', energy_j) END ||
+  ',"movements":' || CASE WHEN movements_json = '' THEN '[]' ELSE movements_json END || '}'
+WHERE state = 'succeeded';
+ALTER TABLE sweep_points DROP COLUMN termination;
+ALTER TABLE sweep_points DROP COLUMN final_error_m;
+ALTER TABLE sweep_points DROP COLUMN errors_cm_json;
+ALTER TABLE sweep_points DROP COLUMN movements_json;
+ALTER TABLE sweep_points DROP COLUMN servos;
+ALTER TABLE sweep_points DROP COLUMN num_updates;
+ALTER TABLE sweep_points DROP COLUMN energy_j;
+)sql";
+
 // The triggers that keep `kind`'s row of queue_totals equal to the queued
 // and running rows of `table`: the same for every unit table of the lifecycle.
 std::string queue_total_triggers(const std::string& table, const std::string& kind) {
@@ -173,6 +201,7 @@ const std::vector<std::string>& all_migrations() {
   static const std::vector<std::string> migrations = {
       std::string(kInitialTables) + queue_total_triggers("jobs", "job") +
           queue_total_triggers("studies", "study"),
+      std::string(kPointResultDocument),
   };
   return migrations;
 }

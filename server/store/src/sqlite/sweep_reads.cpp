@@ -197,15 +197,17 @@ PageOf<PointRow> SqliteStore::points(std::int64_t sweep_id, const PointFilter& f
   return result;
 }
 
-std::vector<PointRow> SqliteStore::finished_points(std::int64_t sweep_id) {
+void SqliteStore::visit_finished_points(std::int64_t sweep_id,
+                                        const std::function<void(const PointRow&)>& visit) {
   auto connection = impl_->pool.acquire();
+  // One read transaction: the points come from one snapshot however long the visit takes.
+  sqlite::Transaction snapshot(*connection, sqlite::Transaction::Mode::Deferred);
   auto query = connection->prepare(std::string("SELECT ") + kPointColumns +
                                    " FROM sweep_points WHERE sweep_id = ?1 "
                                    "AND state IN ('succeeded', 'failed') ORDER BY point_index");
   query->bind(1, sweep_id);
-  std::vector<PointRow> rows;
-  while (query->step()) rows.push_back(read_point(*query));
-  return rows;
+  while (query->step()) visit(read_point(*query));
+  snapshot.commit();
 }
 
 }  // namespace floatarm::server::store

@@ -99,11 +99,9 @@ std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::strin
       // result is dropped.
       auto finish = connection.prepare(
           "UPDATE sweep_points SET state = ?4, finished_ms = ?5, error = ?6, error_field = ?7, "
-          "termination = ?8, final_error_m = ?9, errors_cm_json = ?10, movements_json = ?11, "
-          "servos = ?12, num_updates = ?13, energy_j = ?14, wall_time_s = ?15, cached = ?16 "
+          "result_json = ?8, wall_time_s = ?9, cached = ?10 "
           "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
       for (const PointOutcome& outcome : outcomes) {
-        const PointSummary& summary = outcome.summary;
         finish->bind(1, sweep_id)
             .bind(2, outcome.index)
             .bind(3, worker)
@@ -111,15 +109,9 @@ std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::strin
             .bind(5, now)
             .bind(6, outcome.error)
             .bind(7, outcome.error_field)
-            .bind(8, summary.termination)
-            .bind(9, summary.final_error_m)
-            .bind(10, summary.errors_cm_json)
-            .bind(11, summary.movements_json)
-            .bind(12, summary.servos)
-            .bind(13, summary.num_updates)
-            .bind(14, summary.energy_J)
-            .bind(15, summary.wall_time_s)
-            .bind(16, summary.cached ? 1 : 0)
+            .bind(8, outcome.result_json)
+            .bind(9, outcome.wall_time_s)
+            .bind(10, outcome.cached ? 1 : 0)
             .run();
         if (connection.changes() > 0) {
           delta.add(State::Running, -1);

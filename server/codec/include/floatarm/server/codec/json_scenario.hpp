@@ -25,6 +25,11 @@ Json scenario_to_json(const core::ScenarioSpec& spec);
 
 // The result without the trajectory (summary and indices), or with it.
 Json scenario_result_to_json(const core::ScenarioResult& result, bool with_trajectory);
+// A stored result (written by scenario_result_to_json without the trajectory)
+// read back whole: scenario_result_from_json(scenario_result_to_json(r)) == r
+// but for non-finite numbers, which come back as NaN. Members absent from a
+// document an older version wrote keep their defaults.
+core::ScenarioResult scenario_result_from_json(const Json& document);
 
 // The sampled trajectory as CSV (columns in docs/scenario.md); `model` sets
 // the base columns (planar: x, y, φ; spatial: x, y, z and the quaternion).

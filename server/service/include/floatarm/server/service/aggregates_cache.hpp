@@ -1,8 +1,10 @@
 #pragma once
 // A sweep's aggregates (study::aggregate over the stored points) for
-// GET /sweeps/{id}, computed at most once per second while the sweep runs and
-// once for good when it has ended, so a dashboard polling a 100 000-point
-// sweep does not re-aggregate it on every request. Thread-safe.
+// GET /sweeps/{id}, computed once for good when the sweep has ended and, while
+// it runs, again only when the last computation is older than a second and
+// than ten times its own duration: decoding the stored results of a
+// 100 000-point sweep takes about a second, so a dashboard polling it keeps
+// one core at most a tenth busy instead of all of it. Thread-safe.
 
 #include <chrono>
 #include <cstdint>
@@ -24,10 +26,12 @@ class AggregatesCache {
   struct Entry {
     std::uint64_t finished = 0;
     std::chrono::steady_clock::time_point computed;
+    std::chrono::steady_clock::duration took{};  // how long the computation took
     codec::Json aggregates;
   };
   static constexpr std::size_t kCapacity = 64;
   static constexpr std::chrono::milliseconds kRefresh{1000};
+  static constexpr int kRefreshPerComputeTime = 10;
 
   std::mutex mutex_;
   std::map<std::int64_t, Entry> entries_;

@@ -1,8 +1,8 @@
 #pragma once
 // A sweep point between the study layer and the store: a PointResult becomes
-// the row's outcome (the summary the aggregates and the results query need,
-// no trajectory), and a stored row becomes a PointResult again, so the study
-// layer's aggregates run unchanged on what the server stored.
+// the row's outcome (its whole scenario result as the codec's document, no
+// trajectory), and a stored row becomes the same PointResult again, so the
+// study layer's aggregates run unchanged on what the server stored.
 
 #include "floatarm/server/store/store.hpp"
 #include "floatarm/study/sweep_grid.hpp"

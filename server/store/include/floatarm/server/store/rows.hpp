@@ -103,20 +103,6 @@ struct NewPoint {
   int schedule_index = -1;  // into axes.schedules; -1 = the base schedule
 };
 
-// The summary of a finished point: enough to rebuild the study layer's
-// aggregates (errors after each movement, termination, indices).
-struct PointSummary {
-  std::string termination;     // core::to_string(Termination), "" when failed
-  double final_error_m = 0.0;  // may be NaN/inf (stored as NULL, read back as NaN)
-  std::string errors_cm_json;  // JSON array: error after each movement, cm (NaN -> null)
-  std::string movements_json;  // JSON array of per-movement details the aggregates need
-  int servos = 0;
-  int num_updates = 0;
-  double energy_J = 0.0;
-  double wall_time_s = 0.0;
-  bool cached = false;
-};
-
 struct PointRow {
   std::int64_t sweep_id = 0;
   std::uint64_t index = 0;
@@ -125,7 +111,9 @@ struct PointRow {
   std::string worker;
   NewPoint point;
   std::string error, error_field;  // failed
-  PointSummary summary;            // succeeded
+  std::string result_json;         // succeeded: the scenario's whole result (no trajectory)
+  double wall_time_s = 0.0;        // of the run (0 when cached)
+  bool cached = false;             // the result came from the cache
   TimeMs started_ms = 0, finished_ms = 0;
 };
 
@@ -133,7 +121,9 @@ struct PointOutcome {
   std::uint64_t index = 0;
   State state = State::Succeeded;  // Succeeded or Failed
   std::string error, error_field;
-  PointSummary summary;
+  std::string result_json;  // succeeded
+  double wall_time_s = 0.0;
+  bool cached = false;
 };
 
 struct PointFilter {

@@ -48,7 +48,8 @@ class SqliteStore final : public Store {
   std::optional<SweepRow> sweep(std::int64_t id) override;
   PageOf<SweepRow> sweeps(std::optional<State> state, Page page) override;
   PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter, Page page) override;
-  std::vector<PointRow> finished_points(std::int64_t sweep_id) override;
+  void visit_finished_points(std::int64_t sweep_id,
+                             const std::function<void(const PointRow&)>& visit) override;
   CancelResult cancel_sweep(std::int64_t id) override;
 
   std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval) override;

@@ -20,6 +20,7 @@
 // - Finished rows are never changed again.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,8 +80,11 @@ class Store {
   virtual PageOf<SweepRow> sweeps(std::optional<State> state, Page page) = 0;  // newest first
   virtual PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter,
                                   Page page) = 0;  // index order
-  // Succeeded and failed points, index order.
-  virtual std::vector<PointRow> finished_points(std::int64_t sweep_id) = 0;
+  // Succeeded and failed points, index order, one at a time (a sweep's
+  // results can be larger than one wants in memory at once).
+  virtual void visit_finished_points(std::int64_t sweep_id,
+                                     const std::function<void(const PointRow&)>& visit) = 0;
+  std::vector<PointRow> finished_points(std::int64_t sweep_id);  // all of them at once
   // Queued points are cancelled at once, running ones finish; the sweep ends
   // cancelled when none is left running.
   virtual CancelResult cancel_sweep(std::int64_t id) = 0;
