@@ -15,7 +15,7 @@ gtest_discover_tests(floatarm_study_tests DISCOVERY_TIMEOUT 60)
 # The codec and the CLI; the CLI tests run the built `floatarm` as a subprocess.
 file(GLOB FLOATARM_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*_test.cpp)
 add_executable(floatarm_server_tests ${FLOATARM_SERVER_TESTS})
-target_link_libraries(floatarm_server_tests PRIVATE floatarm_codec GTest::gtest_main)
+target_link_libraries(floatarm_server_tests PRIVATE floatarm_codec_json GTest::gtest_main)
 target_include_directories(floatarm_server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(floatarm_server_tests PRIVATE
   FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
@@ -38,7 +38,7 @@ endif()
 # The services (worker pool, submissions, stored results) on temporary SQLite files.
 file(GLOB FLOATARM_SERVICE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*_test.cpp)
 add_executable(floatarm_service_tests ${FLOATARM_SERVICE_TESTS})
-target_link_libraries(floatarm_service_tests PRIVATE floatarm_service GTest::gtest_main)
+target_link_libraries(floatarm_service_tests PRIVATE floatarm_service floatarm_codec_json GTest::gtest_main)
 target_include_directories(floatarm_service_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 gtest_discover_tests(floatarm_service_tests DISCOVERY_TIMEOUT 60)
 

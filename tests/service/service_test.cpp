@@ -8,6 +8,8 @@
 #include <functional>
 #include <thread>
 
+#include "floatarm/server/codec/api_documents.hpp"
+#include "floatarm/server/codec/json.hpp"
 #include "floatarm/server/service/service.hpp"
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/server/store/sqlite_store.hpp"
@@ -44,7 +46,26 @@ std::string small_study(int maxeval) {
       .dump();
 }
 
+// The service's results as the API's documents (what the assertions read).
+Json document(const store::JobRow& row) { return Json::parse(codec::job_document(row, true)); }
+Json document(const store::StudyRow& row) { return Json::parse(codec::study_document(row, true)); }
+Json document(const codec::SweepDetail& sweep) { return Json::parse(codec::sweep_document(sweep)); }
+Json document(const codec::StudyEvaluations& evaluations) {
+  return Json::parse(codec::study_evaluations_document(evaluations));
+}
+Json document(const store::PageOf<store::StudyRow>& studies) {
+  return Json::parse(codec::studies_document(studies, {}));
+}
+Json document(const codec::Submitted& submitted) {
+  return Json::parse(codec::submitted_document(submitted));
+}
+
 std::string state_of(const Json& resource) { return resource["state"].get<std::string>(); }
+
+template <class Resource>
+std::string state_of(const Resource& resource) {
+  return state_of(document(resource));
+}
 
 ErrorKind refusal(const std::function<void()>& submit, std::string* field = nullptr) {
   try {
@@ -68,13 +89,13 @@ TEST_F(ServiceTest, AJobIsNotStarvedByALargeSweep) {
   limits.workers = 1;  // one worker: the rotation alone decides
   Service service(store, limits);
   service.start();
-  const Submitted sweep = service.submit_sweep(line_sweep(60));
-  const Submitted job = service.submit_job(R"({"movement_time_s": 4, "target_m": [0, 1.5]})");
+  const codec::Submitted sweep = service.submit_sweep(line_sweep(60));
+  const codec::Submitted job = service.submit_job(R"({"movement_time_s": 4, "target_m": [0, 1.5]})");
   ASSERT_TRUE(eventually([&] { return state_of(service.job(job.id)) == "succeeded"; }));
   // Served in turn with the sweep's points, so most of the sweep still waits.
-  EXPECT_GT(service.sweep(sweep.id)["counts"]["queued"].get<int>(), 30);
+  EXPECT_GT(document(service.sweep(sweep.id))["counts"]["queued"].get<int>(), 30);
   ASSERT_TRUE(eventually([&] { return state_of(service.sweep(sweep.id)) == "succeeded"; }));
-  EXPECT_EQ(service.sweep(sweep.id)["counts"]["succeeded"], 60);
+  EXPECT_EQ(document(service.sweep(sweep.id))["counts"]["succeeded"], 60);
 }
 
 TEST_F(ServiceTest, CancellingARunningSweepCancelsWhatIsQueued) {
@@ -82,11 +103,11 @@ TEST_F(ServiceTest, CancellingARunningSweepCancelsWhatIsQueued) {
   limits.workers = 1;
   Service service(store, limits);
   service.start();
-  const Submitted sweep = service.submit_sweep(line_sweep(200));
-  ASSERT_TRUE(eventually([&] { return service.sweep(sweep.id)["counts"]["succeeded"].get<int>() >= 3; }));
+  const codec::Submitted sweep = service.submit_sweep(line_sweep(200));
+  ASSERT_TRUE(eventually([&] { return document(service.sweep(sweep.id))["counts"]["succeeded"].get<int>() >= 3; }));
   service.cancel_sweep(sweep.id);
   ASSERT_TRUE(eventually([&] { return state_of(service.sweep(sweep.id)) == "cancelled"; }));
-  const Json counts = service.sweep(sweep.id)["counts"];
+  const Json counts = document(service.sweep(sweep.id))["counts"];
   EXPECT_GT(counts["cancelled"].get<int>(), 100);
   EXPECT_EQ(counts["queued"], 0);
   EXPECT_EQ(counts["running"], 0);
@@ -104,9 +125,9 @@ TEST_F(ServiceTest, AStudyStoppedByAShutdownResumesFromItsRecordedEvaluations) {
     Service service(store, {});
     service.start();
     id = service.submit_study(small_study(80)).id;
-    ASSERT_TRUE(eventually([&] { return service.study(id)["evaluations"].get<int>() >= 3; }));
+    ASSERT_TRUE(eventually([&] { return document(service.study(id))["evaluations"].get<int>() >= 3; }));
     service.stop();
-    const Json stopped = service.study(id);
+    const Json stopped = document(service.study(id));
     EXPECT_EQ(state_of(stopped), "queued");  // released, not failed and not abandoned
     EXPECT_EQ(stopped["attempts"], 0);       // a clean shutdown is not a failed attempt
     recorded_before = stopped["evaluations"].get<std::uint64_t>();
@@ -114,11 +135,11 @@ TEST_F(ServiceTest, AStudyStoppedByAShutdownResumesFromItsRecordedEvaluations) {
   Service service(store, {});
   service.start();
   ASSERT_TRUE(eventually([&] { return state_of(service.study(id)) == "succeeded"; }));
-  const Json study = service.study(id);
+  const Json study = document(service.study(id));
   EXPECT_GE(study["evaluations"].get<std::uint64_t>(), recorded_before);
   EXPECT_EQ(study["result"]["replayed"].get<std::uint64_t>(), recorded_before);
   // The evaluations are one contiguous history, whatever the interruption.
-  const Json evaluations = service.study_evaluations(id, -1, 1000)["items"];
+  const Json evaluations = document(service.study_evaluations(id, -1, 1000))["items"];
   for (std::size_t i = 0; i < evaluations.size(); ++i) EXPECT_EQ(evaluations[i]["index"], i);
 }
 
@@ -130,9 +151,9 @@ TEST_F(ServiceTest, StudiesLeaveOneWorkerForJobsAndPoints) {
   const std::int64_t first = service.submit_study(small_study(200)).id;
   const std::int64_t second = service.submit_study(small_study(200)).id;
   ASSERT_TRUE(eventually([&] { return state_of(service.study(first)) == "running"; }));
-  const Submitted job = service.submit_job(R"({"movement_time_s": 4, "target_m": [0, 1.5]})");
+  const codec::Submitted job = service.submit_job(R"({"movement_time_s": 4, "target_m": [0, 1.5]})");
   ASSERT_TRUE(eventually([&] {
-    EXPECT_LE(service.studies(store::State::Running, {})["total"].get<int>(), 1);
+    EXPECT_LE(document(service.studies(store::State::Running, {}))["total"].get<int>(), 1);
     return state_of(service.job(job.id)) == "succeeded";
   }));
   EXPECT_EQ(state_of(service.study(second)), "queued");
@@ -155,7 +176,7 @@ TEST_F(ServiceTest, SubmissionsAreRefusedWithTheFieldAndTheRightKind) {
   EXPECT_EQ(field, "controller.omega_n");
   EXPECT_EQ(refusal([&] { service.submit_sweep(line_sweep(51)); }, &field), ErrorKind::TooLarge);
   EXPECT_EQ(field, "axes");
-  EXPECT_EQ(service.submit_sweep(line_sweep(9)).body["total_points"], 9);
+  EXPECT_EQ(document(service.submit_sweep(line_sweep(9)))["total_points"], 9);
   service.submit_job("{}");
   EXPECT_EQ(refusal([&] { service.submit_job("{}"); }), ErrorKind::QueueFull);
   EXPECT_EQ(refusal([&] { service.job(999); }, &field), ErrorKind::NotFound);

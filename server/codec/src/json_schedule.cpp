@@ -5,14 +5,11 @@
 #include "floatarm/server/codec/json_reader.hpp"
 
 namespace floatarm::server::codec {
-namespace {
 
 core::NegativeShift negative_shift_from_json(const Json& value, const std::string& path) {
   return read_enum<core::NegativeShift>(
       value, path, {{"stretch", core::NegativeShift::Stretch}, {"shift_later", core::NegativeShift::ShiftLater}});
 }
-
-}  // namespace
 
 core::HeuristicCoefficients coefficients_from_json(const Json& value) {
   core::HeuristicCoefficients c;

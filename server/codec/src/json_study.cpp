@@ -1,6 +1,7 @@
 #include "floatarm/server/codec/json_study.hpp"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -247,10 +248,7 @@ Json study_document_to_json(const StudyDocument& document) {
   return out;
 }
 
-Json objective_value_to_json(const study::ObjectiveValue& value) {
-  Json out = Json::object();
-  out["value"] = number_or_null(value.value);
-  const study::ObjectiveComponents& c = value.components;
+Json objective_components_to_json(const study::ObjectiveComponents& c) {
   Json components = Json::object();
   components["error_m"] = number_or_null(c.error_m);
   components["mean_num_updates"] = number_or_null(c.mean_num_updates);
@@ -260,7 +258,33 @@ Json objective_value_to_json(const study::ObjectiveValue& value) {
   components["failed_points"] = c.failed_points;
   components["unfinished_points"] = c.unfinished_points;
   components["reached_points"] = c.reached_points;
-  out["components"] = std::move(components);
+  return components;
+}
+
+study::ObjectiveComponents objective_components_from_json(const Json& components) {
+  // A stored document: null (a non-finite number) is NaN, an absent member its default.
+  const auto number = [&](const char* key) {
+    const auto it = components.find(key);
+    return it != components.end() && it->is_number() ? it->get<double>()
+                                                     : std::numeric_limits<double>::quiet_NaN();
+  };
+  study::ObjectiveComponents c;
+  if (!components.is_object()) return c;
+  c.error_m = number("error_m");
+  c.mean_num_updates = number("mean_num_updates");
+  c.mean_energy_J = number("mean_energy_J");
+  c.mean_servos = number("mean_servos");
+  c.points = components.value("points", std::uint64_t{0});
+  c.failed_points = components.value("failed_points", std::uint64_t{0});
+  c.unfinished_points = components.value("unfinished_points", std::uint64_t{0});
+  c.reached_points = components.value("reached_points", std::uint64_t{0});
+  return c;
+}
+
+Json objective_value_to_json(const study::ObjectiveValue& value) {
+  Json out = Json::object();
+  out["value"] = number_or_null(value.value);
+  out["components"] = objective_components_to_json(value.components);
   return out;
 }
 

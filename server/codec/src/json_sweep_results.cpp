@@ -33,16 +33,6 @@ Json group_to_json(const study::GroupAggregate& g) {
   return out;
 }
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
-}
-
 }  // namespace
 
 Json aggregates_to_json(const study::SweepAggregates& a) {
@@ -104,6 +94,12 @@ std::string errors_text(const std::vector<double>& errors_cm) {
   return text;
 }
 
+std::string result_csv_cells(const core::ScenarioResult& r) {
+  return core::to_string(r.termination) + ',' + errors_text(r.errors_cm()) + ',' +
+         format_number(r.final_error_m) + ',' + std::to_string(r.servos()) + ',' +
+         std::to_string(r.num_updates) + ',' + format_number(r.energy_J);
+}
+
 Json point_to_json(const study::SweepGrid& grid, const study::PointResult& p) {
   Json out = Json::object();
   out["index"] = p.point.index;
@@ -147,9 +143,7 @@ std::string points_csv(const study::SweepGrid& grid, const std::vector<study::Po
       out << ",1,,,,,,," << csv_field(p.error) << '\n';
       continue;
     }
-    out << ",0," << core::to_string(p.result.termination) << ',' << errors_text(p.result.errors_cm()) << ','
-        << format_number(p.result.final_error_m) << ',' << p.result.servos() << ','
-        << p.result.num_updates << ',' << format_number(p.result.energy_J) << ",\n";
+    out << ",0," << result_csv_cells(p.result) << ",\n";
   }
   return out.str();
 }

@@ -5,6 +5,9 @@
 
 #include <stdexcept>
 
+#include "floatarm/server/codec/api_documents.hpp"
+#include "floatarm/server/codec/heuristics_documents.hpp"
+#include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/server/http/error_response.hpp"
 #include "floatarm/server/http/query.hpp"
 #include "openapi_text.hpp"
@@ -12,15 +15,15 @@
 namespace floatarm::server::http {
 namespace {
 
-using codec::Json;
 using service::ErrorKind;
 using service::ServiceError;
 
 constexpr const char* kJson = "application/json";
 
-void reply(httplib::Response& response, int status, const Json& body) {
+// `body` is a JSON document the codec wrote.
+void reply(httplib::Response& response, int status, const std::string& body) {
   response.status = status;
-  response.set_content(body.dump(), kJson);
+  response.set_content(body, kJson);
 }
 
 void reply_csv(httplib::Response& response, const std::string& body, const std::string& filename) {
@@ -38,10 +41,10 @@ httplib::Server::Handler guarded(Route route) {
       route(request, response);
     } catch (const ServiceError& e) {
       response.status = http_status(e.kind());
-      response.set_content(error_body(e.what(), e.field()), kJson);
+      response.set_content(codec::error_document(e.what(), e.field()), kJson);
     } catch (const std::exception& e) {
       response.status = 500;
-      response.set_content(error_body(std::string("internal error: ") + e.what(), ""), kJson);
+      response.set_content(codec::error_document(std::string("internal error: ") + e.what(), ""), kJson);
     }
   };
 }
@@ -115,7 +118,7 @@ void ApiServer::Impl::configure() {
         // The body was not read: close, or its bytes would be taken for the next request.
         response.set_header("Connection", "close");
         response.set_content(
-            error_body("a bearer token is required for this request (Authorization: Bearer <token>)", ""),
+            codec::error_document("a bearer token is required for this request (Authorization: Bearer <token>)", ""),
             kJson);
         return httplib::Server::HandlerResponse::Handled;
       }
@@ -133,17 +136,17 @@ void ApiServer::Impl::configure() {
     });
   }
   server.set_error_handler([](const httplib::Request&, httplib::Response& response) {
-    if (response.body.empty()) response.set_content(error_body(default_error_message(response.status), ""), kJson);
+    if (response.body.empty()) response.set_content(codec::error_document(default_error_message(response.status), ""), kJson);
   });
 
   server.Get("/api/v1/health", guarded([this](const httplib::Request&, httplib::Response& response) {
-               reply(response, 200, service.health());
+               reply(response, 200, codec::health_document(service.health()));
              }));
   server.Get("/api/v1/openapi.json", [](const httplib::Request&, httplib::Response& response) {
     response.set_content(kOpenApiText, kJson);
   });
   server.Post("/api/v1/heuristics", guarded([this](const httplib::Request& request, httplib::Response& response) {
-                reply(response, 200, service.heuristics(request.body));
+                reply(response, 200, codec::encode_heuristics(service.heuristics(request.body)));
               }));
   add_job_routes();
   add_sweep_routes();
@@ -159,42 +162,45 @@ void ApiServer::Impl::configure() {
 template <class Submit>
 httplib::Server::Handler submission(Submit submit) {
   return guarded([submit](const httplib::Request& request, httplib::Response& response) {
-    const service::Submitted submitted = submit(request.body);
-    response.set_header("Location", submitted.location);
-    reply(response, 202, submitted.body);
+    const codec::Submitted submitted = submit(request.body);
+    response.set_header("Location", submitted.location());
+    reply(response, 202, codec::submitted_document(submitted));
   });
 }
 
 void ApiServer::Impl::add_job_routes() {
   server.Post("/api/v1/jobs", submission([this](const std::string& body) { return service.submit_job(body); }));
   server.Get("/api/v1/jobs", guarded([this](const httplib::Request& request, httplib::Response& response) {
-               reply(response, 200, service.jobs(query_state(request), query_page(request)));
+               const store::Page page = query_page(request);
+               reply(response, 200, codec::jobs_document(service.jobs(query_state(request), page), page));
              }));
   server.Get(R"(/api/v1/jobs/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
-               reply(response, 200, service.job(path_id(request)));
+               reply(response, 200, codec::job_document(service.job(path_id(request)), true));
              }));
   server.Get(R"(/api/v1/jobs/(\d+)/trajectory)",
              guarded([this](const httplib::Request& request, httplib::Response& response) {
                const std::int64_t id = path_id(request);
                if (wants_csv(request)) {
-                 reply_csv(response, service.job_trajectory_csv(id), "job-" + std::to_string(id) + "-trajectory.csv");
+                 reply_csv(response, codec::trajectory_csv(service.job_trajectory(id)),
+                           "job-" + std::to_string(id) + "-trajectory.csv");
                } else {
                  reply(response, 200, service.job_trajectory(id));
                }
              }));
   server.Post(R"(/api/v1/jobs/(\d+)/cancel)",
               guarded([this](const httplib::Request& request, httplib::Response& response) {
-                reply(response, 200, service.cancel_job(path_id(request)));
+                reply(response, 200, codec::job_document(service.cancel_job(path_id(request)), true));
               }));
 }
 
 void ApiServer::Impl::add_sweep_routes() {
   server.Post("/api/v1/sweeps", submission([this](const std::string& body) { return service.submit_sweep(body); }));
   server.Get("/api/v1/sweeps", guarded([this](const httplib::Request& request, httplib::Response& response) {
-               reply(response, 200, service.sweeps(query_state(request), query_page(request)));
+               const store::Page page = query_page(request);
+               reply(response, 200, codec::sweeps_document(service.sweeps(query_state(request), page), page));
              }));
   server.Get(R"(/api/v1/sweeps/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
-               reply(response, 200, service.sweep(path_id(request)));
+               reply(response, 200, codec::sweep_document(service.sweep(path_id(request))));
              }));
   server.Get(R"(/api/v1/sweeps/(\d+)/results)",
              guarded([this](const httplib::Request& request, httplib::Response& response) {
@@ -212,36 +218,39 @@ void ApiServer::Impl::add_sweep_routes() {
                  const std::uint64_t all = service.limits().max_sweep_points;
                  store::Page page = query_page(request, all);
                  if (!request.has_param("limit")) page.limit = all;
-                 reply_csv(response, service.sweep_results_csv(id, filter, page),
+                 reply_csv(response, codec::sweep_results_csv(service.sweep_results(id, filter, page)),
                            "sweep-" + std::to_string(id) + "-results.csv");
                } else {
-                 reply(response, 200, service.sweep_results(id, filter, query_page(request)));
+                 reply(response, 200,
+                       codec::sweep_results_document(service.sweep_results(id, filter, query_page(request))));
                }
              }));
   server.Post(R"(/api/v1/sweeps/(\d+)/cancel)",
               guarded([this](const httplib::Request& request, httplib::Response& response) {
-                reply(response, 200, service.cancel_sweep(path_id(request)));
+                reply(response, 200, codec::sweep_document(service.cancel_sweep(path_id(request))));
               }));
 }
 
 void ApiServer::Impl::add_study_routes() {
   server.Post("/api/v1/studies", submission([this](const std::string& body) { return service.submit_study(body); }));
   server.Get("/api/v1/studies", guarded([this](const httplib::Request& request, httplib::Response& response) {
-               reply(response, 200, service.studies(query_state(request), query_page(request)));
+               const store::Page page = query_page(request);
+               reply(response, 200, codec::studies_document(service.studies(query_state(request), page), page));
              }));
   server.Get(R"(/api/v1/studies/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
-               reply(response, 200, service.study(path_id(request)));
+               reply(response, 200, codec::study_document(service.study(path_id(request)), true));
              }));
   server.Get(R"(/api/v1/studies/(\d+)/evaluations)",
              guarded([this](const httplib::Request& request, httplib::Response& response) {
                const std::int64_t after = query_integer(request, "after").value_or(-1);
                const store::Page page = query_page(request, 10000);
                const std::uint64_t limit = request.has_param("limit") ? page.limit : 1000;
-               reply(response, 200, service.study_evaluations(path_id(request), after, limit));
+               reply(response, 200,
+                     codec::study_evaluations_document(service.study_evaluations(path_id(request), after, limit)));
              }));
   server.Post(R"(/api/v1/studies/(\d+)/cancel)",
               guarded([this](const httplib::Request& request, httplib::Response& response) {
-                reply(response, 200, service.cancel_study(path_id(request)));
+                reply(response, 200, codec::study_document(service.cancel_study(path_id(request)), false));
               }));
 }
 

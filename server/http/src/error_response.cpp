@@ -1,7 +1,5 @@
 #include "floatarm/server/http/error_response.hpp"
 
-#include <nlohmann/json.hpp>
-
 namespace floatarm::server::http {
 
 int http_status(service::ErrorKind kind) {
@@ -16,12 +14,6 @@ int http_status(service::ErrorKind kind) {
     case ErrorKind::Unavailable: return 503;
   }
   return 500;
-}
-
-std::string error_body(const std::string& message, const std::string& field) {
-  nlohmann::json body = {{"error", message}, {"field", nullptr}};
-  if (!field.empty()) body["field"] = field;
-  return body.dump();
 }
 
 }  // namespace floatarm::server::http

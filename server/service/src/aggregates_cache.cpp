@@ -2,13 +2,11 @@
 
 #include <algorithm>
 
-#include "floatarm/server/codec/json_sweep_results.hpp"
-#include "floatarm/server/service/point_summary.hpp"
-#include "floatarm/study/aggregates.hpp"
+#include "floatarm/server/codec/sweep_documents.hpp"
 
 namespace floatarm::server::service {
 
-codec::Json AggregatesCache::get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep) {
+AggregatesCache::Aggregated AggregatesCache::get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep) {
   const std::uint64_t finished = sweep.counts.succeeded + sweep.counts.failed;
   const auto now = std::chrono::steady_clock::now();
   {
@@ -18,7 +16,7 @@ codec::Json AggregatesCache::get(store::Store& store, SweepGrids& grids, const s
       const auto refresh = std::max<std::chrono::steady_clock::duration>(
           kRefresh, kRefreshPerComputeTime * e.took);
       if (e.finished == finished || (!store::is_final(sweep.state) && now - e.computed < refresh)) {
-        return e.aggregates;
+        return e.aggregated;
       }
     }
   }
@@ -26,13 +24,13 @@ codec::Json AggregatesCache::get(store::Store& store, SweepGrids& grids, const s
   std::vector<study::PointResult> points;
   points.reserve(finished);
   store.visit_finished_points(
-      sweep.id, [&](const store::PointRow& row) { points.push_back(rebuild_point_result(*grid, row)); });
-  codec::Json aggregates = codec::aggregates_to_json(study::aggregate(*grid, points));
-  aggregates["points_aggregated"] = points.size();
+      sweep.id, [&](const store::PointRow& row) { points.push_back(codec::point_result(*grid, row)); });
+  const Aggregated aggregated{
+      std::make_shared<const study::SweepAggregates>(study::aggregate(*grid, points)), points.size()};
   std::lock_guard lock(mutex_);
   if (entries_.size() >= kCapacity && !entries_.contains(sweep.id)) entries_.erase(entries_.begin());
-  entries_[sweep.id] = Entry{points.size(), now, std::chrono::steady_clock::now() - now, aggregates};
-  return aggregates;
+  entries_[sweep.id] = Entry{points.size(), now, std::chrono::steady_clock::now() - now, aggregated};
+  return aggregated;
 }
 
 }  // namespace floatarm::server::service

@@ -1,34 +1,27 @@
 #pragma once
-// A request body read with the CLI's codec: text that is not JSON is
-// Malformed, a refused value is Invalid (or TooLarge) with the codec's field path.
+// A request body read with the codec (the CLI's): text that is not JSON is
+// Malformed, a refused value is Invalid, or TooLarge when it is over a limit
+// the request set itself (a sweep's max_points), with the codec's field path.
 
+#include <string>
 #include <string_view>
 
 #include "floatarm/core/spec_error.hpp"
-#include "floatarm/server/codec/json.hpp"
-#include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/server/codec/parse_error.hpp"
 #include "floatarm/server/service/service_error.hpp"
 
 namespace floatarm::server::service {
 
-inline codec::Json parse_body(std::string_view body) {
-  try {
-    return codec::parse_json(body);
-  } catch (const codec::ParseError& e) {
-    throw ServiceError(ErrorKind::Malformed, "the body is not JSON: line " + std::to_string(e.line()) +
-                                                 ", column " + std::to_string(e.column()) + ": " + e.detail());
-  } catch (const core::SpecError& e) {
-    throw ServiceError(ErrorKind::Invalid, e.what(), e.field());
-  }
-}
-
-// Runs `decode` on the parsed body. A refused value is Invalid, or TooLarge
-// when it is over a limit the request set itself (a sweep's max_points).
+// Runs `decode` (text -> struct) on the body, turning the codec's errors into
+// ServiceErrors.
 template <class Decode>
 auto decode_body(std::string_view body, Decode&& decode) {
-  const codec::Json document = parse_body(body);
   try {
-    return decode(document);
+    return decode(body);
+  } catch (const codec::ParseError& e) {
+    throw ServiceError(ErrorKind::Malformed, "the body is not JSON: line " + std::to_string(e.line()) +
+                                                 ", column " + std::to_string(e.column()) + ": " +
+                                                 e.detail());
   } catch (const core::SpecError& e) {
     const ErrorKind kind =
         e.kind() == core::SpecError::Kind::OverLimit ? ErrorKind::TooLarge : ErrorKind::Invalid;

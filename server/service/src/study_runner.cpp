@@ -3,8 +3,7 @@
 #include <exception>
 
 #include "floatarm/core/spec_error.hpp"
-#include "floatarm/server/codec/json_study.hpp"
-#include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/server/codec/study_documents.hpp"
 #include "floatarm/server/service/stored_evaluations.hpp"
 #include "floatarm/study/study.hpp"
 
@@ -27,7 +26,7 @@ StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const
                           const study::CancellationToken& cancel) {
   StudyRun run;
   try {
-    const study::StudySpec spec = codec::study_from_json(codec::parse_json(row.spec_json));
+    const study::StudySpec spec = codec::decode_study(row.spec_json);
     StoredEvaluations evaluations(store, row.id, coefficient_names(spec));
     study::StudyOptions options;
     options.threads = limits.study_threads;
@@ -39,7 +38,7 @@ StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const
       return run;
     }
     run.outcome.state = result.cancelled ? store::State::Cancelled : store::State::Succeeded;
-    run.outcome.result_json = codec::study_result_to_json(result).dump();
+    run.outcome.result_json = codec::encode_study_result(result);
   } catch (const core::SpecError& e) {
     run.outcome.state = store::State::Failed;
     run.outcome.error = e.what();

@@ -1,7 +1,6 @@
 #include "floatarm/server/service/sweep_grids.hpp"
 
-#include "floatarm/server/codec/json_sweep.hpp"
-#include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/server/codec/sweep_documents.hpp"
 
 namespace floatarm::server::service {
 
@@ -10,7 +9,7 @@ std::shared_ptr<const study::SweepGrid> SweepGrids::get(std::int64_t sweep_id, c
     std::lock_guard lock(mutex_);
     if (const auto it = grids_.find(sweep_id); it != grids_.end()) return it->second;
   }
-  auto grid = std::make_shared<const study::SweepGrid>(codec::sweep_from_json(codec::parse_json(spec_json)));
+  auto grid = std::make_shared<const study::SweepGrid>(codec::decode_sweep(spec_json));
   std::lock_guard lock(mutex_);
   if (grids_.size() >= kCapacity) grids_.erase(grids_.begin());  // the oldest sweep id
   grids_.emplace(sweep_id, grid);

@@ -8,7 +8,7 @@
 #include <exception>
 
 #include "floatarm/server/service/job_runner.hpp"
-#include "floatarm/server/service/point_summary.hpp"
+#include "floatarm/server/codec/sweep_documents.hpp"
 #include "floatarm/server/service/study_runner.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 
@@ -173,7 +173,7 @@ void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, 
     const std::optional<store::SweepRow> sweep = store_.sweep(sweep_id);
     if (!sweep) return;
     const auto grid = grids_.get(sweep_id, sweep->spec_json);
-    outcome = point_outcome(study::evaluate_point(*grid, point.index));
+    outcome = codec::point_outcome(study::evaluate_point(*grid, point.index));
   } catch (const std::exception& e) {
     outcome.index = point.index;
     outcome.state = store::State::Failed;

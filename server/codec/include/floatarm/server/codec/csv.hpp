@@ -31,5 +31,7 @@ void write_trajectory_csv(std::ostream& out, const core::RobotModel& model,
                           const std::vector<core::TrajectorySample>& samples);
 // The shortest decimal form that reads back as `value`.
 std::string format_number(double value);
+// A CSV field: quoted (quotes doubled) when it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& text);
 
 }  // namespace floatarm::server::codec

@@ -11,23 +11,28 @@
 #include <map>
 #include <mutex>
 
-#include "floatarm/server/codec/json.hpp"
+#include <memory>
+
 #include "floatarm/server/service/sweep_grids.hpp"
 #include "floatarm/server/store/store.hpp"
+#include "floatarm/study/aggregates.hpp"
 
 namespace floatarm::server::service {
 
 class AggregatesCache {
  public:
-  // {"points": finished points aggregated, ...codec::aggregates_to_json}
-  codec::Json get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep);
+  struct Aggregated {
+    std::shared_ptr<const study::SweepAggregates> aggregates;
+    std::uint64_t points = 0;  // finished points aggregated
+  };
+  Aggregated get(store::Store& store, SweepGrids& grids, const store::SweepRow& sweep);
 
  private:
   struct Entry {
     std::uint64_t finished = 0;
     std::chrono::steady_clock::time_point computed;
     std::chrono::steady_clock::duration took{};  // how long the computation took
-    codec::Json aggregates;
+    Aggregated aggregated;
   };
   static constexpr std::size_t kCapacity = 64;
   static constexpr std::chrono::milliseconds kRefresh{1000};

@@ -1,29 +1,26 @@
 #pragma once
 // What `floatarm serve` does, without HTTP: submissions decoded by the
 // codec (the CLI's) and written to the store before they are acknowledged,
-// reads of jobs, sweeps, studies and their results as JSON, cancels, and the
-// heuristic's formulas. Every failure is a ServiceError naming its field.
-// Thread-safe: the HTTP layer calls it from many threads at once.
+// reads of jobs, sweeps, studies and their results, cancels, and the
+// heuristic's formulas. It returns the store's rows and the codec's resource
+// structs; the codec writes them as documents (codec/api_documents.hpp).
+// Every failure is a ServiceError naming its field. Thread-safe: the HTTP
+// layer calls it from many threads at once.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 
-#include "floatarm/server/codec/json.hpp"
-#include "floatarm/server/service/service_limits.hpp"
+#include "floatarm/server/codec/heuristics_documents.hpp"
+#include "floatarm/server/codec/resources.hpp"
 #include "floatarm/server/service/aggregates_cache.hpp"
+#include "floatarm/server/service/service_limits.hpp"
 #include "floatarm/server/service/sweep_grids.hpp"
 #include "floatarm/server/service/worker_pool.hpp"
 #include "floatarm/server/store/store.hpp"
 
 namespace floatarm::server::service {
-
-struct Submitted {
-  std::int64_t id = 0;
-  codec::Json body;  // {"id", "state", "url", ...}
-  std::string location;
-};
 
 class Service {
  public:
@@ -34,29 +31,30 @@ class Service {
   store::RecoveryReport start();
   void stop();
 
-  Submitted submit_job(std::string_view body);
-  Submitted submit_sweep(std::string_view body);
-  Submitted submit_study(std::string_view body);
+  codec::Submitted submit_job(std::string_view body);
+  codec::Submitted submit_sweep(std::string_view body);
+  codec::Submitted submit_study(std::string_view body);
 
-  codec::Json health();
-  codec::Json job(std::int64_t id);
-  codec::Json jobs(std::optional<store::State> state, store::Page page);
-  codec::Json job_trajectory(std::int64_t id);
-  std::string job_trajectory_csv(std::int64_t id);
-  codec::Json cancel_job(std::int64_t id);
+  codec::Health health();
+  store::JobRow job(std::int64_t id);
+  store::PageOf<store::JobRow> jobs(std::optional<store::State> state, store::Page page);
+  // The stored trajectory document (codec::encode_trajectory) of a succeeded job.
+  std::string job_trajectory(std::int64_t id);
+  store::JobRow cancel_job(std::int64_t id);
 
-  codec::Json sweep(std::int64_t id);
-  codec::Json sweeps(std::optional<store::State> state, store::Page page);
-  codec::Json sweep_results(std::int64_t id, const store::PointFilter& filter, store::Page page);
-  std::string sweep_results_csv(std::int64_t id, const store::PointFilter& filter, store::Page page);
-  codec::Json cancel_sweep(std::int64_t id);
+  codec::SweepDetail sweep(std::int64_t id);
+  store::PageOf<store::SweepRow> sweeps(std::optional<store::State> state, store::Page page);
+  codec::SweepResults sweep_results(std::int64_t id, const store::PointFilter& filter,
+                                    store::Page page);
+  store::SweepRow cancel_sweep(std::int64_t id);
 
-  codec::Json study(std::int64_t id);
-  codec::Json studies(std::optional<store::State> state, store::Page page);
-  codec::Json study_evaluations(std::int64_t id, std::int64_t after, std::uint64_t limit);
-  codec::Json cancel_study(std::int64_t id);
+  store::StudyRow study(std::int64_t id);
+  store::PageOf<store::StudyRow> studies(std::optional<store::State> state, store::Page page);
+  codec::StudyEvaluations study_evaluations(std::int64_t id, std::int64_t after,
+                                            std::uint64_t limit);
+  store::StudyRow cancel_study(std::int64_t id);
 
-  codec::Json heuristics(std::string_view body) const;
+  codec::HeuristicsAnswer heuristics(std::string_view body) const;
 
   const ServiceLimits& limits() const { return limits_; }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The study layer's EvaluationStore on the server's SQLite store: every
+// The study layer's EvaluationStore on the server's store: every
 // evaluation a study records is a row before the optimiser sees its value, so
 // a study interrupted by a crash or a shutdown replays its history from the
 // rows at the next start (study.hpp, "Resume") instead of recomputing it.
@@ -24,8 +24,6 @@ class StoredEvaluations final : public study::EvaluationStore {
   void discard_from(std::uint64_t index) override;
 
  private:
-  void consider_best(const study::EvaluationRecord& record);
-
   store::Store& store_;
   std::int64_t study_id_;
   std::vector<study::Coefficient> names_;

@@ -16,6 +16,8 @@ core::UpdateSchedule schedule_from_json(const Json& schedule);
 Json schedule_to_json(const core::UpdateSchedule& schedule);
 
 core::HeuristicCoefficients coefficients_from_json(const Json& coefficients);
+// "stretch" | "shift_later" (eq 50's negative shift), at `path`.
+core::NegativeShift negative_shift_from_json(const Json& value, const std::string& path);
 Json coefficients_to_json(const core::HeuristicCoefficients& coefficients);
 
 }  // namespace floatarm::server::codec

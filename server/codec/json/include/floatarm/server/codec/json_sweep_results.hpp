@@ -18,5 +18,8 @@ Json point_to_json(const study::SweepGrid& grid, const study::PointResult& point
 // "61:30:17:12:1": the error after each movement, cm, as the paper's tables print it.
 std::string errors_text(const std::vector<double>& errors_cm);
 std::string points_csv(const study::SweepGrid& grid, const std::vector<study::PointResult>& points);
+// A result's cells of both points CSVs (this one and the API's):
+// termination,errors_cm,final_error_m,servos,num_updates,energy_J.
+std::string result_csv_cells(const core::ScenarioResult& result);
 
 }  // namespace floatarm::server::codec

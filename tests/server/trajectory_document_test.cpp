@@ -8,12 +8,11 @@
 #include <cmath>
 
 #include "floatarm/core/scenario_runner.hpp"
-#include "floatarm/server/service/job_trajectory.hpp"
+#include "floatarm/server/codec/json_trajectory.hpp"
+#include "floatarm/server/codec/scenario_documents.hpp"
 
-namespace floatarm::server::service {
+namespace floatarm::server::codec {
 namespace {
-
-using codec::Json;
 
 struct RecordedRun {
   core::ScenarioSpec spec;
@@ -49,7 +48,7 @@ double distance(const Json& a, const Json& b) {
 TEST(JobTrajectory, DecimatedUnderTheCapKeepingBothEnds) {
   const RecordedRun& run = paper_run();
   ASSERT_GT(run.result.trajectory.size(), 500u);
-  const Json document = trajectory_document(run.spec, run.result, 500);
+  const Json document = trajectory_to_json(run.spec, run.result, 500);
   const Json& rows = document["rows"];
   EXPECT_LE(rows.size(), 500u);
   EXPECT_GE(rows.size(), 250u);  // not thinned more than the cap needs
@@ -63,13 +62,13 @@ TEST(JobTrajectory, DecimatedUnderTheCapKeepingBothEnds) {
 
 TEST(JobTrajectory, ShortRunsAreKeptWhole) {
   const RecordedRun& run = paper_run();
-  const Json document = trajectory_document(run.spec, run.result, 100000);
+  const Json document = trajectory_to_json(run.spec, run.result, 100000);
   EXPECT_EQ(document["rows"].size(), run.result.trajectory.size());
 }
 
 TEST(JobTrajectory, ArmPolylineIsTheRigidArmAtTheRecordedPositions) {
   const RecordedRun& run = paper_run();
-  const Json document = trajectory_document(run.spec, run.result, 400);
+  const Json document = trajectory_to_json(run.spec, run.result, 400);
   const Json& rows = document["rows"];
   const Json& chains = document["chain_m"];
   ASSERT_EQ(chains.size(), rows.size());
@@ -95,11 +94,12 @@ TEST(JobTrajectory, ArmPolylineIsTheRigidArmAtTheRecordedPositions) {
 
 TEST(JobTrajectory, CsvHasTheColumnsAndOneLinePerRow) {
   const RecordedRun& run = paper_run();
-  const Json document = trajectory_document(run.spec, run.result, 50);
-  const std::string csv = trajectory_csv(document);
+  const Json document = trajectory_to_json(run.spec, run.result, 50);
+  // As the service stores it (text) and the API turns it into CSV.
+  const std::string csv = trajectory_csv(encode_trajectory(run.spec, run.result, 50));
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), document["rows"].size() + 1);
   EXPECT_TRUE(csv.starts_with("time_s,movement,base_x_m,"));
 }
 
 }  // namespace
-}  // namespace floatarm::server::service
+}  // namespace floatarm::server::codec

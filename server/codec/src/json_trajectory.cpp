@@ -1,20 +1,14 @@
-#include "floatarm/server/service/job_trajectory.hpp"
+#include "floatarm/server/codec/json_trajectory.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "floatarm/core/kinematics.hpp"
 #include "floatarm/core/robot_model.hpp"
-#include "floatarm/server/codec/csv.hpp"
 #include "floatarm/server/codec/json_scenario.hpp"
 
-namespace floatarm::server::service {
+namespace floatarm::server::codec {
 namespace {
-
-using codec::Json;
-
-using codec::number_or_null;
 
 Json point_json(const core::Vec3& p) {
   return Json::array({number_or_null(p.x()), number_or_null(p.y()), number_or_null(p.z())});
@@ -42,11 +36,11 @@ Json arm_polyline(const core::RobotModel& model, const core::VecX& q) {
 
 }  // namespace
 
-Json trajectory_document(const core::ScenarioSpec& spec, const core::ScenarioResult& result,
+Json trajectory_to_json(const core::ScenarioSpec& spec, const core::ScenarioResult& result,
                          std::size_t max_samples) {
   const core::RobotModel model(spec.model);
   Json document = Json::object();
-  const std::vector<std::string> columns = codec::scenario_trajectory_columns(model);
+  const std::vector<std::string> columns = scenario_trajectory_columns(model);
   document["columns"] = columns;
   Json rows = Json::array();
   Json chains = Json::array();
@@ -54,7 +48,7 @@ Json trajectory_document(const core::ScenarioSpec& spec, const core::ScenarioRes
   for (const std::size_t k : kept) {
     const core::ScenarioSample& sample = result.trajectory[k];
     Json row = Json::array();
-    for (const double value : codec::scenario_trajectory_row(model, sample)) row.push_back(number_or_null(value));
+    for (const double value : scenario_trajectory_row(model, sample)) row.push_back(number_or_null(value));
     rows.push_back(std::move(row));
     const bool finite = sample.q.allFinite();
     chains.push_back(finite ? arm_polyline(model, sample.q) : Json::array());
@@ -77,19 +71,4 @@ Json trajectory_document(const core::ScenarioSpec& spec, const core::ScenarioRes
   return document;
 }
 
-std::string trajectory_csv(const Json& document) {
-  std::ostringstream out;
-  const Json& columns = document.at("columns");
-  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c].get<std::string>();
-  out << '\n';
-  for (const Json& row : document.at("rows")) {
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      if (c) out << ',';
-      if (!row[c].is_null()) out << codec::format_number(row[c].get<double>());
-    }
-    out << '\n';
-  }
-  return out.str();
-}
-
-}  // namespace floatarm::server::service
+}  // namespace floatarm::server::codec

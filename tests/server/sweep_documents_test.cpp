@@ -6,11 +6,11 @@
 
 #include <cmath>
 
-#include "floatarm/server/service/point_summary.hpp"
+#include "floatarm/server/codec/sweep_documents.hpp"
 #include "floatarm/study/aggregates.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 
-namespace floatarm::server::service {
+namespace floatarm::server::codec {
 namespace {
 
 study::SweepSpec small_sweep() {
@@ -75,7 +75,7 @@ TEST(PointSummary, StoredPointsAggregateExactlyAsTheRunsDid) {
   for (const study::PointResult& p : run.points) {
     const store::PointOutcome outcome = point_outcome(p);
     EXPECT_EQ(outcome.state, p.failed ? store::State::Failed : store::State::Succeeded);
-    rebuilt.push_back(rebuild_point_result(grid, stored_row(outcome)));
+    rebuilt.push_back(point_result(grid, stored_row(outcome)));
   }
   const study::SweepAggregates direct = study::aggregate(grid, run.points);
   const study::SweepAggregates stored = study::aggregate(grid, rebuilt);
@@ -114,4 +114,4 @@ TEST(PointSummary, NewPointCarriesTheFilterColumns) {
 }
 
 }  // namespace
-}  // namespace floatarm::server::service
+}  // namespace floatarm::server::codec

@@ -37,6 +37,10 @@ std::vector<study::CoefficientSpec> coefficient_specs_from_json(const Json& coef
                                                                 const std::string& path = "coefficients");
 Json coefficient_specs_to_json(const std::vector<study::CoefficientSpec>& coefficients);
 
+// The objective's components (a stored evaluation's components_json and the
+// API's "components"); read back with NaN for null.
+Json objective_components_to_json(const study::ObjectiveComponents& components);
+study::ObjectiveComponents objective_components_from_json(const Json& components);
 Json objective_value_to_json(const study::ObjectiveValue& value);
 Json evaluation_to_json(const study::EvaluationRecord& record, const std::vector<study::Coefficient>& names);
 // The result: fitted vs paper coefficients, the NLopt result code, the

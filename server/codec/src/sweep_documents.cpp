@@ -1,9 +1,19 @@
-#include "floatarm/server/service/point_summary.hpp"
+// Sweeps and their points as text and rows (sweep_documents.hpp).
+#include "floatarm/server/codec/sweep_documents.hpp"
 
-#include "floatarm/server/codec/json_scenario.hpp"
+#include "floatarm/server/codec/json_sweep.hpp"
 #include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/server/codec/scenario_documents.hpp"
 
-namespace floatarm::server::service {
+namespace floatarm::server::codec {
+
+study::SweepSpec decode_sweep_submission(std::string_view text) {
+  return sweep_document_from_json(parse_json(text)).sweep;
+}
+
+std::string encode_sweep(const study::SweepSpec& sweep) { return sweep_to_json(sweep).dump(); }
+
+study::SweepSpec decode_sweep(std::string_view text) { return sweep_from_json(parse_json(text)); }
 
 store::NewPoint new_point(const study::SweepPoint& point) {
   store::NewPoint row;
@@ -25,13 +35,13 @@ store::PointOutcome point_outcome(const study::PointResult& result) {
     outcome.error_field = result.error_field;
     return outcome;
   }
-  outcome.result_json = codec::scenario_result_to_json(result.result, false).dump();
+  outcome.result_json = encode_scenario_result(result.result);
   outcome.wall_time_s = result.wall_time_s;
   outcome.cached = result.cached;
   return outcome;
 }
 
-study::PointResult rebuild_point_result(const study::SweepGrid& grid, const store::PointRow& row) {
+study::PointResult point_result(const study::SweepGrid& grid, const store::PointRow& row) {
   study::PointResult result;
   result.point = grid.point(row.index);
   if (row.state != store::State::Succeeded) {
@@ -40,10 +50,10 @@ study::PointResult rebuild_point_result(const study::SweepGrid& grid, const stor
     result.error_field = row.error_field;
     return result;
   }
-  result.result = codec::scenario_result_from_json(codec::parse_json(row.result_json));
+  result.result = decode_scenario_result(row.result_json);
   result.wall_time_s = row.wall_time_s;
   result.cached = row.cached;
   return result;
 }
 
-}  // namespace floatarm::server::service
+}  // namespace floatarm::server::codec

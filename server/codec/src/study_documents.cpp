@@ -1,0 +1,56 @@
+// Studies, evaluations and results as text and rows (study_documents.hpp).
+#include "floatarm/server/codec/study_documents.hpp"
+
+#include "floatarm/server/codec/json_study.hpp"
+#include "floatarm/server/codec/json_text.hpp"
+
+namespace floatarm::server::codec {
+
+study::StudySpec decode_study_submission(std::string_view text) {
+  return study_document_from_json(parse_json(text)).study;
+}
+
+std::string encode_study(const study::StudySpec& study) { return study_to_json(study).dump(); }
+
+study::StudySpec decode_study(std::string_view text) { return study_from_json(parse_json(text)); }
+
+std::string encode_study_result(const study::StudyResult& result) {
+  return study_result_to_json(result).dump();
+}
+
+store::EvaluationRow evaluation_row(const study::EvaluationRecord& record) {
+  store::EvaluationRow row;
+  row.index = record.index;
+  row.phase = record.phase;
+  // Doubles are written with 17 significant digits, so the replay's
+  // bit-for-bit comparison of coefficients holds after the round trip.
+  row.coefficients_json = Json(record.coefficients).dump();
+  row.objective = record.objective;
+  row.components_json = objective_components_to_json(record.components).dump();
+  row.wall_time_s = record.wall_time_s;
+  row.failed = record.failed;
+  row.message = record.message;
+  return row;
+}
+
+study::EvaluationRecord evaluation_record(const store::EvaluationRow& row) {
+  study::EvaluationRecord record;
+  record.index = row.index;
+  record.phase = row.phase;
+  record.coefficients = parse_json(row.coefficients_json).get<std::vector<double>>();
+  record.objective = row.objective;
+  if (!row.components_json.empty()) {
+    record.components = objective_components_from_json(parse_json(row.components_json));
+  }
+  record.wall_time_s = row.wall_time_s;
+  record.failed = row.failed;
+  record.message = row.message;
+  return record;
+}
+
+std::string encode_evaluation(const study::EvaluationRecord& record,
+                              const std::vector<study::Coefficient>& names) {
+  return evaluation_to_json(record, names).dump();
+}
+
+}  // namespace floatarm::server::codec
