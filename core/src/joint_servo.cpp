@@ -6,17 +6,13 @@
 #include <string>
 #include <utility>
 
+#include "field_checks.hpp"
 #include "floatarm/core/spec_error.hpp"
 
 namespace floatarm::core {
 namespace {
 
-std::string indexed(const char* field, Eigen::Index i) {
-  // Appended, not concatenated: GCC 12 misreports "[" + std::to_string(i) at -O3.
-  std::string name(field);
-  name.append("[").append(std::to_string(i)).append("]");
-  return name;
-}
+using detail::indexed;
 
 void check_gain_vector(const VecX& v, Eigen::Index n, const char* field) {
   if (v.size() != n) {

@@ -6,8 +6,9 @@
 #include <optional>
 
 #include "floatarm/core/dynamics.hpp"
+#include "floatarm/core/joint_trajectory.hpp"
 #include "floatarm/core/kinematics.hpp"
-#include "floatarm/core/quintic.hpp"
+#include "floatarm/core/time_scaling.hpp"
 
 namespace floatarm::core {
 namespace {
