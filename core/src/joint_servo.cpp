@@ -1,6 +1,7 @@
 #include "floatarm/core/joint_servo.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -79,13 +80,16 @@ void JointServo::reset(JointServoState& state) const {
   state.last_torque.setZero(n);
 }
 
+bool JointServo::sized_for(const JointServoState& state) const {
+  const Eigen::Index n = num_joints();
+  return state.integral.size() == n && state.offset.size() == n && state.last_torque.size() == n;
+}
+
 void JointServo::check_sizes(const JointServoState& state, Eigen::Index q_desired,
                              Eigen::Index qd_desired, Eigen::Index q, Eigen::Index qd,
                              Eigen::Index tau) const {
   const Eigen::Index n = num_joints();
-  if (state.integral.size() != n || state.offset.size() != n || state.last_torque.size() != n) {
-    throw SpecError("state", "is not sized for this servo; use make_state()");
-  }
+  if (!sized_for(state)) throw SpecError("state", "is not sized for this servo; use make_state()");
   if (q_desired != n || qd_desired != n || q != n || qd != n || tau != n) {
     throw SpecError("q", "q_desired, qd_desired, q, qd and tau must have one entry per joint (" +
                              std::to_string(n) + ")");
@@ -96,6 +100,14 @@ void JointServo::torque(const JointServoState& state, const Eigen::Ref<const Vec
                         const Eigen::Ref<const VecX>& qd_desired, const Eigen::Ref<const VecX>& q,
                         const Eigen::Ref<const VecX>& qd, Eigen::Ref<VecX> tau) const {
   check_sizes(state, q_desired.size(), qd_desired.size(), q.size(), qd.size(), tau.size());
+  torque_unchecked(state, q_desired, qd_desired, q, qd, tau);
+}
+
+void JointServo::torque_unchecked(const JointServoState& state,
+                                  const Eigen::Ref<const VecX>& q_desired,
+                                  const Eigen::Ref<const VecX>& qd_desired,
+                                  const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                                  Eigen::Ref<VecX> tau) const {
   for (Eigen::Index i = 0; i < num_joints(); ++i) {
     const double e = q_desired[i] - q[i];        // eq 28
     const double e_dot = qd_desired[i] - qd[i];  // eq 29
@@ -110,7 +122,18 @@ void JointServo::step(JointServoState& state, const Eigen::Ref<const VecX>& q_de
                       const Eigen::Ref<const VecX>& qd_desired, const Eigen::Ref<const VecX>& q,
                       const Eigen::Ref<const VecX>& qd, double dt_s, Eigen::Ref<VecX> tau) const {
   if (!(dt_s >= 0.0 && std::isfinite(dt_s))) throw SpecError("dt_s", "must be finite and >= 0");
-  torque(state, q_desired, qd_desired, q, qd, tau);
+  check_sizes(state, q_desired.size(), qd_desired.size(), q.size(), qd.size(), tau.size());
+  step_unchecked(state, q_desired, qd_desired, q, qd, dt_s, tau);
+}
+
+void JointServo::step_unchecked(JointServoState& state, const Eigen::Ref<const VecX>& q_desired,
+                                const Eigen::Ref<const VecX>& qd_desired,
+                                const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& qd,
+                                double dt_s, Eigen::Ref<VecX> tau) const {
+  assert(dt_s >= 0.0 && std::isfinite(dt_s) && sized_for(state));
+  assert(q_desired.size() == num_joints() && qd_desired.size() == num_joints() &&
+         q.size() == num_joints() && qd.size() == num_joints() && tau.size() == num_joints());
+  torque_unchecked(state, q_desired, qd_desired, q, qd, tau);
   for (Eigen::Index i = 0; i < num_joints(); ++i) {
     state.last_torque[i] = tau[i];
     state.integral[i] += (q_desired[i] - q[i]) * dt_s;  // eq 31, ε̇ = e

@@ -1,5 +1,6 @@
 #include "floatarm/core/joint_trajectory.hpp"
 
+#include <cassert>
 #include <string>
 #include <utility>
 
@@ -32,6 +33,13 @@ void JointTrajectory::evaluate(double t_s, Eigen::Ref<VecX> q, Eigen::Ref<VecX> 
   if (q.size() != n || qd.size() != n || qdd.size() != n) {
     throw SpecError("q", "q, qd and qdd must have one entry per joint (" + std::to_string(n) + ")");
   }
+  evaluate_unchecked(t_s, q, qd, qdd);
+}
+
+void JointTrajectory::evaluate_unchecked(double t_s, Eigen::Ref<VecX> q, Eigen::Ref<VecX> qd,
+                                         Eigen::Ref<VecX> qdd) const {
+  const auto n = static_cast<Eigen::Index>(segments_.size());
+  assert(q.size() == n && qd.size() == n && qdd.size() == n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const QuinticState s = segments_[static_cast<std::size_t>(j)].evaluate(t_s);
     q[j] = s.q;
@@ -62,9 +70,9 @@ ReplanStatus JointTrajectory::replan_at(double t_s, const Eigen::Ref<const VecX>
   const double tf = tf_s();
   for (Eigen::Index j = 0; j < n; ++j) {
     // Notes §4–5: start from the given state, end at rest at the unchanged final time.
-    segments_[static_cast<std::size_t>(j)] =
-        QuinticSegment(t_s, QuinticState{q_start[j], qd_start[j], qdd_start[j]}, tf,
-                       QuinticState{qf_new[j], 0.0, 0.0});
+    segments_[static_cast<std::size_t>(j)] = QuinticSegment(
+        QuinticSegment::Unchecked{}, t_s, QuinticState{q_start[j], qd_start[j], qdd_start[j]}, tf,
+        QuinticState{qf_new[j], 0.0, 0.0});
   }
   ++num_replans_;
   return ReplanStatus::Replanned;
@@ -84,7 +92,8 @@ ReplanStatus JointTrajectory::replan_from_desired_at(double t_s,
   const double tf = tf_s();
   for (Eigen::Index j = 0; j < n; ++j) {
     auto& segment = segments_[static_cast<std::size_t>(j)];
-    segment = QuinticSegment(t_s, segment.evaluate(t_s), tf, QuinticState{qf_new[j], 0.0, 0.0});
+    segment = QuinticSegment(QuinticSegment::Unchecked{}, t_s, segment.evaluate(t_s), tf,
+                             QuinticState{qf_new[j], 0.0, 0.0});
   }
   ++num_replans_;
   return ReplanStatus::Replanned;

@@ -1,5 +1,6 @@
 #include "floatarm/core/quintic_segment.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <utility>
@@ -88,13 +89,25 @@ QuinticSegment::QuinticSegment(double t0_s, const QuinticState& start, double tf
   require_finite(end.qd, "end.qd");
   require_finite(end.qdd, "end.qdd");
   if (!(tf_s > t0_s)) throw SpecError("tf_s", "must be > t0_s");
+  fit();
+}
 
-  const double T = tf_s - t0_s;
-  b_ = normalised_coefficients(start, end, T);
+QuinticSegment::QuinticSegment(Unchecked, double t0_s, const QuinticState& start, double tf_s,
+                               const QuinticState& end)
+    : t0_s_(t0_s), tf_s_(tf_s), start_(start), end_(end) {
+  assert(std::isfinite(t0_s) && std::isfinite(tf_s) && tf_s > t0_s);
+  assert(std::isfinite(start.q) && std::isfinite(start.qd) && std::isfinite(start.qdd));
+  assert(std::isfinite(end.q) && std::isfinite(end.qd) && std::isfinite(end.qdd));
+  fit();
+}
+
+void QuinticSegment::fit() {
+  const double T = tf_s_ - t0_s_;
+  b_ = normalised_coefficients(start_, end_, T);
   // The same polynomial run backwards from the end: q(s) = Σ r_i (1 − s)^i. Evaluating each
   // half from its nearer end keeps both boundary conditions exact to round-off.
-  r_ = normalised_coefficients(QuinticState{end.q, -end.qd, end.qdd},
-                               QuinticState{start.q, -start.qd, start.qdd}, T);
+  r_ = normalised_coefficients(QuinticState{end_.q, -end_.qd, end_.qdd},
+                               QuinticState{start_.q, -start_.qd, start_.qdd}, T);
 }
 
 QuinticState QuinticSegment::evaluate(double t_s) const {

@@ -230,8 +230,10 @@ class ScenarioRun {
         }
         movement.update_times_s.push_back(time_s_ + t);
       }
-      trajectory.evaluate(t, q_desired, qd_desired, qdd_desired);
-      servo_.step(servo_state_, q_desired, qd_desired, joints, joint_rates, dt, torque);  // eq 32
+      // The sizes and the period were fixed above and by validate_scenario: no checks per tick.
+      trajectory.evaluate_unchecked(t, q_desired, qd_desired, qdd_desired);
+      servo_.step_unchecked(servo_state_, q_desired, qd_desired, joints, joint_rates, dt,
+                            torque);  // eq 32
       if (spec_.record.trajectory && (k % sample_every_ == 0)) {
         record_sample(time_s_ + t, index, q_desired, qd_desired, torque);
       }

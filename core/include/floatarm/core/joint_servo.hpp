@@ -64,16 +64,25 @@ class JointServo {
   void reset(JointServoState& state) const;
 
   // τ = sat(K_v ė + K_p e + K_I ε + τ_update) (eq 32) with e = q_d − q (eq 28),
-  // ė = q̇_d − q̇ (eq 29). Does not change the state or allocate. All inputs (n).
+  // ė = q̇_d − q̇ (eq 29). Does not change the state or allocate. All inputs (n); throws
+  // SpecError for an input or a state of another size.
   void torque(const JointServoState& state, const Eigen::Ref<const VecX>& q_desired,
               const Eigen::Ref<const VecX>& qd_desired, const Eigen::Ref<const VecX>& q,
               const Eigen::Ref<const VecX>& qd, Eigen::Ref<VecX> tau) const;
 
   // One control step of dt_s >= 0: tau = torque(...), remembered as last_torque, then
-  // ε += e dt (eq 31, the torque held over the step). Does not allocate.
+  // ε += e dt (eq 31, the torque held over the step). Does not allocate. Throws SpecError
+  // for a negative or non-finite dt_s and as torque().
   void step(JointServoState& state, const Eigen::Ref<const VecX>& q_desired,
             const Eigen::Ref<const VecX>& qd_desired, const Eigen::Ref<const VecX>& q,
             const Eigen::Ref<const VecX>& qd, double dt_s, Eigen::Ref<VecX> tau) const;
+
+  // step() without its checks, for a control loop whose sizes and period were checked once
+  // when it was set up (the scenario runner, every control period); assert()ed in debug
+  // builds.
+  void step_unchecked(JointServoState& state, const Eigen::Ref<const VecX>& q_desired,
+                      const Eigen::Ref<const VecX>& qd_desired, const Eigen::Ref<const VecX>& q,
+                      const Eigen::Ref<const VecX>& qd, double dt_s, Eigen::Ref<VecX> tau) const;
 
   // Call right after the trajectory is replanned. LastTorque: τ_update = last_torque (it
   // replaces the previous offset, which last_torque already contains) and ε = 0 (its
@@ -83,6 +92,10 @@ class JointServo {
  private:
   void check_sizes(const JointServoState& state, Eigen::Index q_desired, Eigen::Index qd_desired,
                    Eigen::Index q, Eigen::Index qd, Eigen::Index tau) const;
+  bool sized_for(const JointServoState& state) const;
+  void torque_unchecked(const JointServoState& state, const Eigen::Ref<const VecX>& q_desired,
+                        const Eigen::Ref<const VecX>& qd_desired, const Eigen::Ref<const VecX>& q,
+                        const Eigen::Ref<const VecX>& qd, Eigen::Ref<VecX> tau) const;
 
   ServoGains gains_;
   VecX torque_max_;  // (n), +inf where unlimited

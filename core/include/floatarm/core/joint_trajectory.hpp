@@ -37,15 +37,21 @@ class JointTrajectory {
   const QuinticSegment& segment(std::size_t joint) const { return segments_.at(joint); }
   int num_replans() const { return num_replans_; }
 
-  // Desired q, q̇, q̈ at t (each num_joints). Does not allocate.
+  // Desired q, q̇, q̈ at t (each num_joints). Throws SpecError for a size mismatch. Does not
+  // allocate.
   void evaluate(double t_s, Eigen::Ref<VecX> q, Eigen::Ref<VecX> qd, Eigen::Ref<VecX> qdd) const;
+
+  // evaluate() without the size check, for a control loop that sized q, qd and qdd once when
+  // it was set up (the scenario runner, every control period); assert()ed in debug builds.
+  void evaluate_unchecked(double t_s, Eigen::Ref<VecX> q, Eigen::Ref<VecX> qd,
+                          Eigen::Ref<VecX> qdd) const;
 
   // Replans every joint on [t_s, tf] from (q_start, qd_start, qdd_start) to qf_new at rest.
   // The notes' update uses the measured position and velocity and the previous desired
   // acceleration (so the tracking error is zero right after it; the servo's τ_update
   // compensates); UpdateOffsetMode::None replans from the previous desired state instead
   // (replan_from_desired_at). Throws SpecError for a size mismatch, non-finite values or
-  // t_s before the current segments' start. Does not allocate.
+  // t_s before the current segments' start, once for all joints. Does not allocate.
   ReplanStatus replan_at(double t_s, const Eigen::Ref<const VecX>& q_start,
                          const Eigen::Ref<const VecX>& qd_start,
                          const Eigen::Ref<const VecX>& qdd_start,

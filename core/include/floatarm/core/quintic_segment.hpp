@@ -52,6 +52,14 @@ class QuinticSegment {
   PeakSpeed peak_speed() const;
 
  private:
+  friend class JointTrajectory;
+  struct Unchecked {};
+  // The constructor without its checks, for a replan that checked its inputs once for all
+  // joints (JointTrajectory); assert()ed in debug builds.
+  QuinticSegment(Unchecked, double t0_s, const QuinticState& start, double tf_s,
+                 const QuinticState& end);
+  void fit();  // b_ and r_ from the boundary states (eqs 25–27)
+
   double t0_s_ = 0.0;
   double tf_s_ = 1.0;
   QuinticState start_;
