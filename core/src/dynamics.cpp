@@ -1,10 +1,10 @@
 #include "floatarm/core/dynamics.hpp"
 
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 #include "dynamics_internal.hpp"
+#include "floatarm/core/spec_error.hpp"
 #include "small_cholesky.hpp"
 #include "workspace_data.hpp"
 
@@ -25,17 +25,12 @@ Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
 namespace {
 
-// Sizes are checked once at each entry, never in the recursions (Pinocchio's habit).
-[[noreturn]] void size_error(const char* what, int expected, Eigen::Index got) {
-  const std::string unit =
-      what[0] == 'q' ? " coordinates" : (what[0] == 'v' ? " velocities" : " values");
-  throw std::invalid_argument(std::string(what) + ": expected " + std::to_string(expected) + unit +
-                              ", got " + std::to_string(got));
-}
+using detail::size_error;
 
+// Sizes are checked once at each entry, never in the recursions (Pinocchio's habit).
 inline void check_sizes(const RobotModel& model, const Workspace& ws,
                         const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>* v) {
-  if (ws.nv() != model.nv()) throw std::invalid_argument("workspace was made for another model");
+  if (ws.nv() != model.nv()) throw SpecError("workspace", "was made for another model");
   if (q.size() != model.nq()) size_error("q", model.nq(), q.size());
   if (v != nullptr && v->size() != model.nv()) size_error("v", model.nv(), v->size());
 }
@@ -80,7 +75,7 @@ const VecX& inverse_dynamics(const RobotModel& model, Workspace& ws, const Eigen
                              const Eigen::Ref<const VecX>& v, const Eigen::Ref<const VecX>& vdot,
                              Algebra algebra) {
   check_sizes(model, ws, q, &v);
-  if (vdot.size() != model.nv()) throw std::invalid_argument("vdot: wrong size");
+  if (vdot.size() != model.nv()) throw SpecError("vdot", "wrong size");
   const VecX& acceleration = ws.rhs = vdot;
   with_algebra(model, ws, algebra, [&](auto& d) {
     detail::update_kinematics(model, d, q);
@@ -129,6 +124,13 @@ inline void check_torque_size(const RobotModel& model, const Eigen::Ref<const Ve
 }  // namespace
 
 namespace detail {
+
+void size_error(const char* what, int expected, Eigen::Index got) {
+  const std::string unit =
+      what[0] == 'q' ? " coordinates" : (what[0] == 'v' ? " velocities" : " values");
+  throw SpecError(what,
+                  "expected " + std::to_string(expected) + unit + ", got " + std::to_string(got));
+}
 
 const VecX& forward_dynamics(const RobotModel& model, Workspace& ws,
                              const Eigen::Ref<const VecX>& q, const Eigen::Ref<const VecX>& v,

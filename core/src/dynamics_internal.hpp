@@ -1,11 +1,15 @@
 #pragma once
 // Entry points of floatarm_core's dynamics below the public API (dynamics.hpp):
-// the choice of forward-dynamics method, for the tests that compare them, and an unchecked forward
-// dynamics for the integrator's inner loop.
+// the choice of forward-dynamics method, for the tests that compare them, an unchecked forward
+// dynamics for the integrator's inner loop, and the size error both report.
 
 #include "floatarm/core/dynamics.hpp"
 
 namespace floatarm::core::detail {
+
+// Throws SpecError naming the argument: "q: expected 5 coordinates, got 4" (q... are
+// coordinates, v... velocities, anything else values).
+[[noreturn]] void size_error(const char* what, int expected, Eigen::Index got);
 
 enum class ForwardDynamicsMethod {
   ArticulatedBody,     // ABA, O(n) (articulated_body*.hpp): what forward_dynamics() uses

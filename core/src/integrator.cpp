@@ -4,7 +4,6 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
-#include <stdexcept>
 
 #include "dynamics_internal.hpp"
 #include "floatarm/core/dynamics.hpp"
@@ -89,8 +88,10 @@ const IntegratorOptions& Integrator::options() const { return impl_->options; }
 bool Integrator::step(VecX& q, VecX& v, const VecX& joint_torque, double dt_s) {
   Impl& s = *impl_;
   const int nq = s.nq, nv = s.nv;
-  if (q.size() != nq || v.size() != nv || joint_torque.size() != s.model.num_links()) {
-    throw std::invalid_argument("Integrator::step: q, v or joint_torque has the wrong size");
+  if (q.size() != nq) detail::size_error("q", nq, q.size());
+  if (v.size() != nv) detail::size_error("v", nv, v.size());
+  if (joint_torque.size() != s.model.num_links()) {
+    detail::size_error("joint_torque", s.model.num_links(), joint_torque.size());
   }
   s.state.head(nq) = q;
   s.state.tail(nv) = v;

@@ -4,6 +4,8 @@
 // total momentum. Free functions over (model, workspace, state), after
 // Pinocchio; outputs live in the workspace and are returned by reference.
 // Dimensions: q (nq), v and v̇ (nv), joint_torque (n links); see robot_model.hpp.
+// Another size, or a workspace made for another model, throws SpecError naming
+// the argument (`q: expected 5 coordinates, got 4`).
 
 #include "floatarm/core/robot_model.hpp"
 #include "floatarm/core/workspace.hpp"

@@ -36,7 +36,8 @@ class Integrator {
 
   // Advances (q, v) over `dt_s` with `joint_torque` held constant. Returns false,
   // leaving the state as it was, when the step produced a non-finite value
-  // (a numerical failure the caller reports).
+  // (a numerical failure the caller reports). Throws SpecError for q (nq), v (nv)
+  // or joint_torque (n) of another size.
   bool step(VecX& q, VecX& v, const VecX& joint_torque, double dt_s);
 
   const IntegratorOptions& options() const;
