@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "endpoint_correction.hpp"
 #include "floatarm/core/dynamics.hpp"
 #include "floatarm/core/joint_trajectory.hpp"
 #include "floatarm/core/kinematics.hpp"
@@ -32,7 +33,9 @@ class ScenarioRun {
                                                                    model_.num_links()),
                                             spec.controller.ki_per_unit),
                joint_torque_limits(model_), spec.controller.update_offset),
-        servo_state_(servo_.make_state()) {
+        servo_state_(servo_.make_state()),
+        servoing_(spec),
+        eoc_(spec.eoc, model_.arm_length_m()) {
     q_ = spec.q0.size() ? spec.q0 : default_initial_configuration(model_);
     normalize_configuration(model_, q_);
     v_ = spec.v0.size() ? spec.v0 : VecX::Zero(model_.nv());
@@ -45,14 +48,11 @@ class ScenarioRun {
     heuristic_mass_ratio_ = spec.mass_ratio_estimate > 0.0 ? spec.mass_ratio_estimate : model_.mass_ratio();
   }
 
+  // The first movement, then endpoint servos until the tolerance (EPS), overcompensated as
+  // the spec says (EOC): §8.3, §10.
   ScenarioResult run() {
-    bool eoc = spec_.eoc.mode == EocMode::Always;
-    for (int index = 0; index <= spec_.servoing.max_servos; ++index) {
-      const bool servo = index > 0;
-      const double duration = servo ? spec_.servoing.movement_time_s : spec_.movement_time_s;
-      const UpdateSchedule& schedule =
-          servo && spec_.servoing.own_schedule ? spec_.servoing.schedule : spec_.schedule;
-      const std::optional<Stop> stop = run_movement(index, duration, schedule, eoc);
+    for (int index = 0; index < servoing_.num_movements(); ++index) {
+      const std::optional<Stop> stop = run_movement(index);
       result_.termination_movement = index;
       if (stop) {
         result_.termination = stop->reason;
@@ -60,19 +60,14 @@ class ScenarioRun {
         return finish();
       }
       const double error = result_.movements.back().error_m;
-      if (error <= spec_.servoing.tolerance_m) {
+      if (servoing_.within_tolerance(error)) {
         result_.termination = Termination::Reached;
         return finish();
       }
-      // §10: EOC for the remaining movements when the first misses by > 25 % of the arm.
-      if (index == 0 && spec_.eoc.mode == EocMode::PaperRule &&
-          error > spec_.eoc.threshold_fraction * model_.arm_length_m()) {
-        eoc = true;
-      }
+      eoc_.after_movement(index, error);
     }
     result_.termination = Termination::MaxServos;
-    result_.message = "the error is above the tolerance after " +
-                      std::to_string(spec_.servoing.max_servos) + " servos";
+    result_.message = servoing_.limit_message();
     return finish();
   }
 
@@ -99,11 +94,10 @@ class ScenarioRun {
     return Eigen::AngleAxisd(relative).angle();
   }
 
-  // p_ik = p_d + g (p_d − p_ee)  (§8.3, notes: EOC)
   Vec3 ik_target(bool overcompensate) const {
     if (!overcompensate) return spec_.target_m;
-    const Vec3 tip = end_effector_position(model_, q_);
-    return spec_.target_m + spec_.eoc.gain * (spec_.target_m - tip);
+    return detail::overcompensated_target(spec_.target_m, end_effector_position(model_, q_),
+                                          spec_.eoc.gain);
   }
 
   // Solves the IK with the base held where it is now (§4). An overcompensated
@@ -166,26 +160,25 @@ class ScenarioRun {
     b.max_rotation_rad = std::max(b.max_rotation_rad, rotation_from_start());
   }
 
-  std::optional<Stop> run_movement(int index, double nominal_duration_s, const UpdateSchedule& schedule,
-                                   bool eoc) {
+  std::optional<Stop> run_movement(int index) {
     const int n = model_.num_links();
     const double dt = spec_.control_period_s;
     MovementResult movement;
     movement.index = index;
     movement.start_time_s = time_s_;
-    movement.eoc = eoc;
+    movement.eoc = eoc_.at_movement_start();
     const double start_error = (end_effector_position(model_, q_) - spec_.target_m).norm();
     // Δe: required end-effector travel, % of the arm length, 0–200 (eq 44).
     movement.delta_e_percent = std::min(200.0, 100.0 * start_error / model_.arm_length_m());
 
     VecX goal;
-    if (std::optional<Stop> stop = solve(eoc, goal)) {
+    if (std::optional<Stop> stop = solve(eoc_.at_movement_start(), goal)) {
       movement.completed = false;
       movement.error_m = kNaN;
       result_.movements.push_back(movement);
       return stop;
     }
-    const double duration = scaled_duration(nominal_duration_s, goal);
+    const double duration = scaled_duration(servoing_.nominal_duration_s(index), goal);
     const long periods = std::max<long>(1, std::lround(duration / dt));  // whole control periods
     const double movement_time = static_cast<double>(periods) * dt;
     movement.duration_s = movement_time;
@@ -201,7 +194,8 @@ class ScenarioRun {
     // Update instants → the first control tick at or after each (ticks 0 and ≥ end excluded:
     // tick 0 is the initial solve, the end has no motion left to correct).
     std::vector<long> update_ticks;
-    for (double percent : update_times_percent(schedule, heuristic_mass_ratio_, movement.delta_e_percent)) {
+    for (double percent : update_times_percent(servoing_.schedule(index), heuristic_mass_ratio_,
+                                               movement.delta_e_percent)) {
       const long tick = static_cast<long>(std::ceil(percent / 100.0 * movement_time / dt - 1e-9));
       if (tick > 0 && tick < periods && (update_ticks.empty() || update_ticks.back() != tick)) {
         update_ticks.push_back(tick);
@@ -219,7 +213,7 @@ class ScenarioRun {
       if (next_update < update_ticks.size() && update_ticks[next_update] == k) {
         ++next_update;
         VecX new_goal;
-        if ((stop = solve(eoc && spec_.eoc.apply_at == EocApplication::EverySolve, new_goal))) break;
+        if ((stop = solve(eoc_.at_updates(), new_goal))) break;
         if (servo_.offset_mode() == UpdateOffsetMode::LastTorque) {
           trajectory.evaluate(t, q_desired, qd_desired, qdd_desired);
           // Notes §4–5: start from the measured q, q̇ and the previous desired q̈.
@@ -291,6 +285,8 @@ class ScenarioRun {
   Integrator integrator_;
   JointServo servo_;
   JointServoState servo_state_;
+  detail::EndpointServoing servoing_;
+  detail::EndpointOvercompensation eoc_;
   VecX q_, v_;
   Pose base_start_;
   Vec3 com_start_ = Vec3::Zero();
