@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "endpoint_correction.hpp"
+#include "performance_indices.hpp"
 #include "floatarm/core/dynamics.hpp"
 #include "floatarm/core/joint_trajectory.hpp"
 #include "floatarm/core/kinematics.hpp"
@@ -35,11 +36,10 @@ class ScenarioRun {
                joint_torque_limits(model_), spec.controller.update_offset),
         servo_state_(servo_.make_state()),
         servoing_(spec),
-        eoc_(spec.eoc, model_.arm_length_m()) {
-    q_ = spec.q0.size() ? spec.q0 : default_initial_configuration(model_);
-    normalize_configuration(model_, q_);
-    v_ = spec.v0.size() ? spec.v0 : VecX::Zero(model_.nv());
-    base_start_ = base_pose(model_, q_);
+        eoc_(spec.eoc, model_.arm_length_m()),
+        q_(initial_configuration(spec, model_)),
+        v_(spec.v0.size() ? spec.v0 : VecX::Zero(model_.nv())),
+        indices_(model_, q_) {
     Workspace ws(model_);
     com_start_ = center_of_mass(model_, q_);
     com_velocity_ = momentum(model_, ws, q_, v_).linear / model_.total_mass_kg();
@@ -72,6 +72,12 @@ class ScenarioRun {
   }
 
  private:
+  static VecX initial_configuration(const ScenarioSpec& spec, const RobotModel& model) {
+    VecX q = spec.q0.size() ? spec.q0 : default_initial_configuration(model);
+    normalize_configuration(model, q);
+    return q;
+  }
+
   static VecX joint_torque_limits(const RobotModel& model) {
     VecX limits(model.num_links());
     for (int i = 0; i < model.num_links(); ++i) limits(i) = model.link(i).limits.torque_max;
@@ -79,19 +85,8 @@ class ScenarioRun {
   }
 
   ScenarioResult finish() {
-    result_.final_error_m = (end_effector_position(model_, q_) - spec_.target_m).norm();
-    result_.base.final_displacement_m = (base_pose(model_, q_).position - base_start_.position).norm();
-    result_.base.final_rotation_rad = rotation_from_start();
-    for (const MovementResult& m : result_.movements) {
-      result_.energy_J += m.energy_J;
-      result_.num_updates += static_cast<int>(m.update_times_s.size());
-    }
+    indices_.finish(q_, spec_.target_m, result_);  // ACC_e, EN_j, NUM_u, DIST_b (§9)
     return std::move(result_);
-  }
-
-  double rotation_from_start() const {
-    const Mat3 relative = base_start_.rotation.transpose() * base_pose(model_, q_).rotation;
-    return Eigen::AngleAxisd(relative).angle();
   }
 
   Vec3 ik_target(bool overcompensate) const {
@@ -146,20 +141,6 @@ class ScenarioRun {
     result_.trajectory.push_back(std::move(s));
   }
 
-  void track_base(const VecX& v_before, double dt) {
-    const int linear = model_.planar() ? 2 : 3;
-    const int angular_at = model_.planar() ? 2 : 3;
-    const int angular = model_.planar() ? 1 : 3;
-    BaseDisturbance& b = result_.base;
-    b.peak_linear_acceleration_m_s2 = std::max(
-        b.peak_linear_acceleration_m_s2, (v_.head(linear) - v_before.head(linear)).norm() / dt);
-    b.peak_angular_acceleration_rad_s2 =
-        std::max(b.peak_angular_acceleration_rad_s2,
-                 (v_.segment(angular_at, angular) - v_before.segment(angular_at, angular)).norm() / dt);
-    b.max_displacement_m = std::max(b.max_displacement_m, (base_pose(model_, q_).position - base_start_.position).norm());
-    b.max_rotation_rad = std::max(b.max_rotation_rad, rotation_from_start());
-  }
-
   std::optional<Stop> run_movement(int index) {
     const int n = model_.num_links();
     const double dt = spec_.control_period_s;
@@ -167,7 +148,7 @@ class ScenarioRun {
     movement.index = index;
     movement.start_time_s = time_s_;
     movement.eoc = eoc_.at_movement_start();
-    const double start_error = (end_effector_position(model_, q_) - spec_.target_m).norm();
+    const double start_error = detail::end_effector_error_m(model_, q_, spec_.target_m);
     // Δe: required end-effector travel, % of the arm length, 0–200 (eq 44).
     movement.delta_e_percent = std::min(200.0, 100.0 * start_error / model_.arm_length_m());
 
@@ -231,16 +212,13 @@ class ScenarioRun {
       if (spec_.record.trajectory && (k % sample_every_ == 0)) {
         record_sample(time_s_ + t, index, q_desired, qd_desired, torque);
       }
-      const VecX v_before = v_;
+      indices_.begin_period(q_, v_);
       if (!integrator_.step(q_, v_, torque, dt)) {
         stop = Stop{Termination::NumericalFailure,
                     "non-finite state at t = " + std::to_string(time_s_ + t) + " s"};
         break;
       }
-      // EN_j = ∫ Σ|τ_i q̇_i| dt with τ held over the period: Σ|τ_i||Δq_i|
-      // (exact while no joint reverses within one 10 ms period).
-      movement.energy_J += (torque.cwiseAbs().array() * (q_.tail(n) - joints).cwiseAbs().array()).sum();
-      track_base(v_before, dt);
+      indices_.end_period(q_, v_, torque, dt, movement);  // EN_j, DIST_b
       if ((k + 1) % kIntegrityCheckEvery == 0 || k + 1 == periods) {
         if ((stop = check_integration(time_s_ + t + dt))) break;
       }
@@ -256,7 +234,7 @@ class ScenarioRun {
       movement.completed = false;
       movement.error_m = kNaN;
     } else {
-      movement.error_m = (end_effector_position(model_, q_) - spec_.target_m).norm();  // ACC_e
+      movement.error_m = detail::end_effector_error_m(model_, q_, spec_.target_m);  // ACC_e
     }
     result_.movements.push_back(movement);
     return stop;
@@ -288,7 +266,7 @@ class ScenarioRun {
   detail::EndpointServoing servoing_;
   detail::EndpointOvercompensation eoc_;
   VecX q_, v_;
-  Pose base_start_;
+  detail::PerformanceIndices indices_;
   Vec3 com_start_ = Vec3::Zero();
   Vec3 com_velocity_ = Vec3::Zero();
   long sample_every_ = 10;
