@@ -4,24 +4,22 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "endpoint_correction.hpp"
-#include "performance_indices.hpp"
 #include "floatarm/core/dynamics.hpp"
-#include "floatarm/core/joint_trajectory.hpp"
+#include "floatarm/core/integrator.hpp"
 #include "floatarm/core/kinematics.hpp"
-#include "floatarm/core/time_scaling.hpp"
+#include "ik_updating_controller.hpp"
+#include "movement_stop.hpp"
+#include "performance_indices.hpp"
 
 namespace floatarm::core {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// How one movement ended, when it did not simply run to its end.
-struct Stop {
-  Termination reason;
-  std::string message;
-};
+using detail::Stop;
 
 class ScenarioRun {
  public:
@@ -29,23 +27,18 @@ class ScenarioRun {
       : spec_(spec),
         model_(spec.model),
         integrator_(model_, spec.integrator),
-        servo_(gains_from_natural_frequency(spec.controller.omega_n, spec.controller.zeta,
-                                            Eigen::Map<const VecX>(model_.nominal_joint_inertia().data(),
-                                                                   model_.num_links()),
-                                            spec.controller.ki_per_unit),
-               joint_torque_limits(model_), spec.controller.update_offset),
-        servo_state_(servo_.make_state()),
+        controller_(spec, model_),
         servoing_(spec),
         eoc_(spec.eoc, model_.arm_length_m()),
         q_(initial_configuration(spec, model_)),
         v_(spec.v0.size() ? spec.v0 : VecX::Zero(model_.nv())),
+        torque_(VecX::Zero(model_.num_links())),
         indices_(model_, q_) {
     Workspace ws(model_);
     com_start_ = center_of_mass(model_, q_);
     com_velocity_ = momentum(model_, ws, q_, v_).linear / model_.total_mass_kg();
     const double dt = spec.control_period_s;
     sample_every_ = std::max<long>(1, std::lround(spec.record.sample_period_s / dt));
-    heuristic_mass_ratio_ = spec.mass_ratio_estimate > 0.0 ? spec.mass_ratio_estimate : model_.mass_ratio();
   }
 
   // The first movement, then endpoint servos until the tolerance (EPS), overcompensated as
@@ -78,72 +71,15 @@ class ScenarioRun {
     return q;
   }
 
-  static VecX joint_torque_limits(const RobotModel& model) {
-    VecX limits(model.num_links());
-    for (int i = 0; i < model.num_links(); ++i) limits(i) = model.link(i).limits.torque_max;
-    return limits;
-  }
-
   ScenarioResult finish() {
     indices_.finish(q_, spec_.target_m, result_);  // ACC_e, EN_j, NUM_u, DIST_b (§9)
     return std::move(result_);
   }
 
-  Vec3 ik_target(bool overcompensate) const {
-    if (!overcompensate) return spec_.target_m;
-    return detail::overcompensated_target(spec_.target_m, end_effector_position(model_, q_),
-                                          spec_.eoc.gain);
-  }
-
-  // Solves the IK with the base held where it is now (§4). An overcompensated
-  // target beyond the workspace falls back to the desired point itself: EOC is
-  // a refinement and must not end a movement that the plain target allows.
-  std::optional<Stop> solve(bool overcompensate, VecX& solution) {
-    const Pose base = base_pose(model_, q_);
-    const VecX joints = q_.tail(model_.num_links());
-    IkResult ik = solve_inverse_kinematics(model_, base, ik_target(overcompensate), joints, spec_.ik);
-    if (!ik.solved() && overcompensate) {
-      ik = solve_inverse_kinematics(model_, base, spec_.target_m, joints, spec_.ik);
-    }
-    if (ik.solved()) {
-      solution = ik.joint_positions;
-      return std::nullopt;
-    }
-    if (ik.status == IkStatus::JointLimit) return Stop{Termination::JointLimit, ik.message};
-    return Stop{Termination::Unreachable, "the target is outside the workspace: " + ik.message};
-  }
-
-  // The movement time after velocity time scaling (§5) of the move to `goal`.
-  double scaled_duration(double nominal_s, const VecX& goal) const {
-    const int n = model_.num_links();
-    VecX max_speed(n);
-    for (int i = 0; i < n; ++i) {
-      max_speed(i) = std::min(spec_.trajectory.max_joint_velocity, model_.link(i).limits.velocity_max);
-    }
-    const bool limited = (max_speed.array() < kInfinity).any() ||
-                         std::isfinite(spec_.trajectory.max_movement_time_s);
-    if (!limited) return nominal_s;
-    const VecX delta = goal - q_.tail(n);
-    return scale_rest_to_rest(delta, nominal_s, max_speed, spec_.trajectory.max_movement_time_s).duration_s;
-  }
-
-  void record_sample(double t, int movement, const VecX& q_desired, const VecX& qd_desired,
-                     const VecX& torque) {
-    ScenarioSample s;
-    s.time_s = t;
-    s.q = q_;
-    s.v = v_;
-    s.joint_desired = q_desired;
-    s.joint_velocity_desired = qd_desired;
-    s.torque = torque;
-    s.end_effector_m = end_effector_position(model_, q_);
-    s.movement = movement;
-    result_.trajectory.push_back(std::move(s));
-  }
-
+  // One movement: the controller plans it from the measured state; then, every control
+  // period, its torque is held over the period (zero-order hold) while the dynamics are
+  // integrated, the indices measured and the integration checked.
   std::optional<Stop> run_movement(int index) {
-    const int n = model_.num_links();
-    const double dt = spec_.control_period_s;
     MovementResult movement;
     movement.index = index;
     movement.start_time_s = time_s_;
@@ -152,83 +88,47 @@ class ScenarioRun {
     // Δe: required end-effector travel, % of the arm length, 0–200 (eq 44).
     movement.delta_e_percent = std::min(200.0, 100.0 * start_error / model_.arm_length_m());
 
-    VecX goal;
-    if (std::optional<Stop> stop = solve(eoc_.at_movement_start(), goal)) {
+    const detail::MovementRequest request{index,
+                                          servoing_.nominal_duration_s(index),
+                                          &servoing_.schedule(index),
+                                          movement.delta_e_percent,
+                                          eoc_.at_movement_start(),
+                                          eoc_.at_updates()};
+    detail::MovementPlan plan;
+    if (std::optional<Stop> stop = controller_.begin_movement(request, q_, v_, plan)) {
       movement.completed = false;
       movement.error_m = kNaN;
       result_.movements.push_back(movement);
       return stop;
     }
-    const double duration = scaled_duration(servoing_.nominal_duration_s(index), goal);
-    const long periods = std::max<long>(1, std::lround(duration / dt));  // whole control periods
-    const double movement_time = static_cast<double>(periods) * dt;
-    movement.duration_s = movement_time;
+    movement.duration_s = plan.duration_s;
 
-    // Quintics from the measured joint state (q, q̇, 0) to the goal at rest (eqs 22–27).
-    std::vector<QuinticSegment> segments;
-    for (int i = 0; i < n; ++i) {
-      segments.emplace_back(0.0, QuinticState{q_(model_.base_coords() + i), v_(model_.base_dofs() + i), 0.0},
-                            movement_time, QuinticState{goal(i), 0.0, 0.0});
-    }
-    JointTrajectory trajectory(std::move(segments));
-
-    // Update instants → the first control tick at or after each (ticks 0 and ≥ end excluded:
-    // tick 0 is the initial solve, the end has no motion left to correct).
-    std::vector<long> update_ticks;
-    for (double percent : update_times_percent(servoing_.schedule(index), heuristic_mass_ratio_,
-                                               movement.delta_e_percent)) {
-      const long tick = static_cast<long>(std::ceil(percent / 100.0 * movement_time / dt - 1e-9));
-      if (tick > 0 && tick < periods && (update_ticks.empty() || update_ticks.back() != tick)) {
-        update_ticks.push_back(tick);
-      }
-    }
-
-    servo_.reset(servo_state_);
-    VecX q_desired(n), qd_desired(n), qdd_desired(n), torque(n), joints(n), joint_rates(n);
-    std::size_t next_update = 0;
+    const double dt = spec_.control_period_s;
     std::optional<Stop> stop;
-    for (long k = 0; k < periods; ++k) {
+    for (long k = 0; k < plan.periods; ++k) {
       const double t = static_cast<double>(k) * dt;
-      joints = q_.tail(n);
-      joint_rates = v_.tail(n);
-      if (next_update < update_ticks.size() && update_ticks[next_update] == k) {
-        ++next_update;
-        VecX new_goal;
-        if ((stop = solve(eoc_.at_updates(), new_goal))) break;
-        if (servo_.offset_mode() == UpdateOffsetMode::LastTorque) {
-          trajectory.evaluate(t, q_desired, qd_desired, qdd_desired);
-          // Notes §4–5: start from the measured q, q̇ and the previous desired q̈.
-          trajectory.replan_at(t, joints, joint_rates, qdd_desired, new_goal);
-          servo_.on_trajectory_update(servo_state_);  // τ_update (§6)
-        } else {
-          trajectory.replan_from_desired_at(t, new_goal);
-        }
-        movement.update_times_s.push_back(time_s_ + t);
-      }
-      // The sizes and the period were fixed above and by validate_scenario: no checks per tick.
-      trajectory.evaluate_unchecked(t, q_desired, qd_desired, qdd_desired);
-      servo_.step_unchecked(servo_state_, q_desired, qd_desired, joints, joint_rates, dt,
-                            torque);  // eq 32
+      bool updated = false;
+      if ((stop = controller_.control(k, q_, v_, torque_, updated))) break;
+      if (updated) movement.update_times_s.push_back(time_s_ + t);  // NUM_u
       if (spec_.record.trajectory && (k % sample_every_ == 0)) {
-        record_sample(time_s_ + t, index, q_desired, qd_desired, torque);
+        record_sample(time_s_ + t, index, torque_);
       }
       indices_.begin_period(q_, v_);
-      if (!integrator_.step(q_, v_, torque, dt)) {
+      if (!integrator_.step(q_, v_, torque_, dt)) {
         stop = Stop{Termination::NumericalFailure,
                     "non-finite state at t = " + std::to_string(time_s_ + t) + " s"};
         break;
       }
-      indices_.end_period(q_, v_, torque, dt, movement);  // EN_j, DIST_b
-      if ((k + 1) % kIntegrityCheckEvery == 0 || k + 1 == periods) {
+      indices_.end_period(q_, v_, torque_, dt, movement);  // EN_j, DIST_b
+      if ((k + 1) % kIntegrityCheckEvery == 0 || k + 1 == plan.periods) {
         if ((stop = check_integration(time_s_ + t + dt))) break;
       }
     }
-    const double elapsed = movement_time;
-    time_s_ += elapsed;
+    time_s_ += plan.duration_s;
     result_.simulated_time_s = time_s_;
     if (spec_.record.trajectory) {
-      trajectory.evaluate(movement_time, q_desired, qd_desired, qdd_desired);
-      record_sample(time_s_, index, q_desired, qd_desired, VecX::Zero(n));
+      controller_.end_movement();
+      record_sample(time_s_, index, VecX::Zero(model_.num_links()));
     }
     if (stop) {
       movement.completed = false;
@@ -238,6 +138,19 @@ class ScenarioRun {
     }
     result_.movements.push_back(movement);
     return stop;
+  }
+
+  void record_sample(double t, int movement, const VecX& torque) {
+    ScenarioSample s;
+    s.time_s = t;
+    s.q = q_;
+    s.v = v_;
+    s.joint_desired = controller_.q_desired();
+    s.joint_velocity_desired = controller_.qd_desired();
+    s.torque = torque;
+    s.end_effector_m = end_effector_position(model_, q_);
+    s.movement = movement;
+    result_.trajectory.push_back(std::move(s));
   }
 
   // The system centre of mass moves at the initial momentum over the total mass
@@ -261,16 +174,15 @@ class ScenarioRun {
   const ScenarioSpec& spec_;
   RobotModel model_;
   Integrator integrator_;
-  JointServo servo_;
-  JointServoState servo_state_;
+  detail::IkUpdatingController controller_;  // the controller stage (controller_stage.hpp)
   detail::EndpointServoing servoing_;
   detail::EndpointOvercompensation eoc_;
-  VecX q_, v_;
+  VecX q_, v_;   // (nq), (nv): the simulated state
+  VecX torque_;  // (n) of the current control period
   detail::PerformanceIndices indices_;
   Vec3 com_start_ = Vec3::Zero();
   Vec3 com_velocity_ = Vec3::Zero();
   long sample_every_ = 10;
-  double heuristic_mass_ratio_ = 1.0;
   double time_s_ = 0.0;
   ScenarioResult result_;
 };
