@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "center_of_mass_drift.hpp"
 #include "endpoint_correction.hpp"
-#include "floatarm/core/dynamics.hpp"
 #include "floatarm/core/integrator.hpp"
 #include "floatarm/core/kinematics.hpp"
 #include "ik_updating_controller.hpp"
@@ -33,13 +33,10 @@ class ScenarioRun {
         q_(initial_configuration(spec, model_)),
         v_(spec.v0.size() ? spec.v0 : VecX::Zero(model_.nv())),
         torque_(VecX::Zero(model_.num_links())),
-        indices_(model_, q_) {
-    Workspace ws(model_);
-    com_start_ = center_of_mass(model_, q_);
-    com_velocity_ = momentum(model_, ws, q_, v_).linear / model_.total_mass_kg();
-    const double dt = spec.control_period_s;
-    sample_every_ = std::max<long>(1, std::lround(spec.record.sample_period_s / dt));
-  }
+        indices_(model_, q_),
+        drift_(model_, q_, v_),
+        sample_every_(
+            std::max<long>(1, std::lround(spec.record.sample_period_s / spec.control_period_s))) {}
 
   // The first movement, then endpoint servos until the tolerance (EPS), overcompensated as
   // the spec says (EOC): §8.3, §10.
@@ -120,8 +117,8 @@ class ScenarioRun {
         break;
       }
       indices_.end_period(q_, v_, torque_, dt, movement);  // EN_j, DIST_b
-      if ((k + 1) % kIntegrityCheckEvery == 0 || k + 1 == plan.periods) {
-        if ((stop = check_integration(time_s_ + t + dt))) break;
+      if ((k + 1) % detail::CenterOfMassDrift::kCheckEvery == 0 || k + 1 == plan.periods) {
+        if ((stop = drift_.check(q_, time_s_ + t + dt))) break;
       }
     }
     time_s_ += plan.duration_s;
@@ -153,24 +150,6 @@ class ScenarioRun {
     result_.trajectory.push_back(std::move(s));
   }
 
-  // The system centre of mass moves at the initial momentum over the total mass
-  // (no external force). A drift beyond 1e-4 of the arm length (0.4 mm for the
-  // paper's arm; the default step keeps it near 1e-7) means the integration no
-  // longer resolves the motion, typically a servo too stiff for the control rate:
-  // report it instead of returning physics that did not happen.
-  std::optional<Stop> check_integration(double t) const {
-    const Vec3 expected = com_start_ + com_velocity_ * t;
-    const double drift = (center_of_mass(model_, q_) - expected).norm();
-    if (drift <= 1e-4 * model_.arm_length_m()) return std::nullopt;
-    return Stop{Termination::NumericalFailure,
-                "the system centre of mass drifted " + std::to_string(drift) + " m by t = " +
-                    std::to_string(t) +
-                    " s: the integration does not resolve the motion (servo too stiff for the "
-                    "control period, or step too large)"};
-  }
-
-  static constexpr long kIntegrityCheckEvery = 10;
-
   const ScenarioSpec& spec_;
   RobotModel model_;
   Integrator integrator_;
@@ -180,9 +159,8 @@ class ScenarioRun {
   VecX q_, v_;   // (nq), (nv): the simulated state
   VecX torque_;  // (n) of the current control period
   detail::PerformanceIndices indices_;
-  Vec3 com_start_ = Vec3::Zero();
-  Vec3 com_velocity_ = Vec3::Zero();
-  long sample_every_ = 10;
+  detail::CenterOfMassDrift drift_;
+  long sample_every_;  // control periods between two recorded samples
   double time_s_ = 0.0;
   ScenarioResult result_;
 };
