@@ -1,3 +1,9 @@
+// The paper's method (scenario_runner.hpp) as an outline that calls its stages:
+//   the movements and the overcompensation, §8.3, §10   endpoint_correction.hpp
+//   the controller within a movement, §4–6              ik_updating_controller.hpp
+//     (what any controller stage offers)                controller_stage.hpp
+//   the performance indices, §9                         performance_indices.hpp
+//   the check that the integration resolves the motion  center_of_mass_drift.hpp
 #include "floatarm/core/scenario_runner.hpp"
 
 #include <algorithm>
