@@ -7,6 +7,13 @@
 #include <stdexcept>
 
 namespace floatarm::study {
+namespace {
+
+double mean_of_sorted(const std::vector<double>& sorted) {
+  return std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(sorted.size());
+}
+
+}  // namespace
 
 double percentile_sorted(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) throw std::invalid_argument("percentile of an empty sample");
@@ -14,6 +21,12 @@ double percentile_sorted(const std::vector<double>& sorted, double p) {
   const auto lower = static_cast<std::size_t>(std::floor(h));
   if (lower + 1 >= sorted.size()) return sorted.back();
   return sorted[lower] + (h - static_cast<double>(lower)) * (sorted[lower + 1] - sorted[lower]);
+}
+
+double mean(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  return mean_of_sorted(values);
 }
 
 Summary summarize(std::vector<double> values) {
@@ -26,7 +39,7 @@ Summary summarize(std::vector<double> values) {
   }
   std::sort(values.begin(), values.end());
   // Summed in sorted order, so the mean does not depend on the order points finished in.
-  s.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+  s.mean = mean_of_sorted(values);
   s.median = percentile_sorted(values, 0.5);
   s.p90 = percentile_sorted(values, 0.9);
   s.max = values.back();

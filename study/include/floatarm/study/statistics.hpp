@@ -21,6 +21,10 @@ struct Summary {
 // (numpy's default), so the median of an even sample is the mean of the middle two.
 double percentile_sorted(const std::vector<double>& sorted, double p);
 
+// Mean summed in sorted order, so it does not depend on the order of `values`;
+// NaN when empty (non-finite values are the caller's to exclude).
+double mean(std::vector<double> values);
+
 // Mean, median, p90 and max of `values` (non-finite values are the caller's to exclude).
 Summary summarize(std::vector<double> values);
 
