@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <variant>
 
@@ -29,13 +28,6 @@ std::string describe_values(const Values& values) {
 }  // namespace
 
 // ---- formatting ------------------------------------------------------------
-
-std::string fmt(double value, const char* pattern) {
-  if (std::isnan(value)) return "–";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, pattern, value);
-  return buffer;
-}
 
 std::string cm(double metres, const char* pattern) { return fmt(100.0 * metres, pattern); }
 

@@ -2,7 +2,8 @@
 // Private to study/: what the parts of the refit report (refit_report.hpp)
 // share. refit_evaluation.cpp re-runs the comparison grids and counts the
 // sequences' regimes (evaluate_refit), refit_report_format.cpp holds the
-// markdown formatting helpers, refit_report_sections.cpp the report's table
+// markdown formatting helpers (report_format.hpp those it shares with the
+// paper reproduction), refit_report_sections.cpp the report's table
 // sections, refit_report_reading.cpp the written reading, and refit_report.cpp
 // puts the report together (refit_report_markdown).
 
@@ -13,6 +14,7 @@
 
 #include "floatarm/core/update_schedule.hpp"
 #include "floatarm/study/refit_report.hpp"
+#include "report_format.hpp"
 
 namespace floatarm::study::detail {
 
@@ -24,9 +26,8 @@ CoefficientValues values_of(const std::vector<Coefficient>& names, const std::ve
 core::NegativeShift negative_shift_of(const SweepSpec& sweep);
 core::HeuristicCoefficients base_coefficients(const SweepSpec& sweep);
 
-// ---- formatting (refit_report_format.cpp) -----------------------------------
+// ---- formatting (refit_report_format.cpp; fmt is report_format.hpp's) -------
 
-std::string fmt(double value, const char* pattern = "%.2f");
 std::string cm(double metres, const char* pattern = "%.2f");
 std::string change(double from, double to);
 double relative_gain(double paper, double fitted);
