@@ -1,5 +1,5 @@
-// The reproduction's scenarios (§8–10), run one after another, and their
-// results gathered into ReproductionResults.
+// The reproduction's scenarios (§8–10), run together on the sweep runner
+// (scenario_batch.hpp), and their results gathered into ReproductionResults.
 
 #include "floatarm/study/paper_reproduction.hpp"
 
@@ -7,13 +7,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <vector>
 
 #include "floatarm/core/paper_system.hpp"
-#include "floatarm/core/scenario_runner.hpp"
 #include "floatarm/core/update_schedule.hpp"
+#include "floatarm/study/scenario_batch.hpp"
 #include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
@@ -52,12 +53,16 @@ class Plan {
   }
   std::size_t size() const { return scenarios_.size(); }
 
-  void run(const std::function<void(int, int)>& progress) {
-    const int total = static_cast<int>(scenarios_.size());
-    for (int i = 0; i < total; ++i) {
-      *places_[i] = core::run_scenario(scenarios_[i]);
-      if (progress) progress(i + 1, total);
+  void run(const std::function<void(int, int)>& progress, unsigned threads) {
+    ScenarioBatchOptions options;
+    options.threads = threads;
+    if (progress) {
+      options.progress = [&progress](std::uint64_t done, std::uint64_t total) {
+        progress(static_cast<int>(done), static_cast<int>(total));
+      };
     }
+    std::vector<ScenarioResult> results = run_scenarios(scenarios_, options);
+    for (std::size_t i = 0; i < results.size(); ++i) *places_[i] = std::move(results[i]);
   }
 
  private:
@@ -162,7 +167,8 @@ void summarise_first_movements(Runs& runs) {
 
 }  // namespace
 
-ReproductionReport reproduce_paper(const std::function<void(int, int)>& progress) {
+ReproductionReport reproduce_paper(const std::function<void(int, int)>& progress,
+                                   unsigned threads) {
   const auto start = std::chrono::steady_clock::now();
   auto runs = std::make_unique<Runs>();  // ~330 results: not on the stack
   Plan plan;
@@ -171,7 +177,7 @@ ReproductionReport reproduce_paper(const std::function<void(int, int)>& progress
   plan_table_iii(plan, runs->results);
   plan_timing(plan, runs->results);
   plan_fig13(plan, *runs);
-  plan.run(progress);
+  plan.run(progress, threads);
   summarise_first_movements(*runs);
 
   ReproductionReport report;

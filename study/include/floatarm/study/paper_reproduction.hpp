@@ -18,8 +18,11 @@ struct ReproductionReport {
   double wall_time_s = 0.0;
 };
 
-// progress(done, total) is called after each scenario, from the calling thread.
-ReproductionReport reproduce_paper(const std::function<void(int, int)>& progress = {});
+// Runs the reproduction's scenarios on the sweep runner (`threads` workers,
+// 0 = one per core). progress(done, total) is called after each scenario, from
+// the calling thread.
+ReproductionReport reproduce_paper(const std::function<void(int, int)>& progress = {},
+                                   unsigned threads = 0);
 
 // The report's markdown for `results`, a pure function of them; `scenarios` is
 // the number of runs behind them, as the report's first paragraph states it.
