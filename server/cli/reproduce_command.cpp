@@ -1,4 +1,5 @@
-// `floatarm reproduce`: regenerates docs/paper-reproduction.md from simulation.
+// `floatarm reproduce`: regenerates docs/paper-reproduction.md from simulation,
+// the scenarios on every core (study::reproduce_paper) with the progress bar.
 
 #include <iostream>
 
@@ -36,7 +37,8 @@ const Command& reproduce_command() {
       "reproduce [--output FILE]",
       "Simulates Tables I-III, the update-timing cases of section 8.2 and Fig. 13, the servoing\n"
       "example of section 8.3 and the formula values of Figs. 14-16, and writes them beside the\n"
-      "paper's printed values with a claim-by-claim reading. Run it from the repository root.",
+      "paper's printed values with a claim-by-claim reading. The scenarios run on every core,\n"
+      "with progress on stderr. Run it from the repository root.",
       kOptions,
       0,
       run};
