@@ -396,7 +396,8 @@ ReplanStatus JointTrajectory::replan_at(double t_s, const Eigen::Ref<const VecX>
 
   const double tf = tf_s();
   for (Eigen::Index j = 0; j < n; ++j) {
-    // Notes §4–5: start from the given state, end at rest at the unchanged final time.
+    // docs/paper-reading.md §5: start from the given state, end at rest at the unchanged
+    // final time.
     segments_[static_cast<std::size_t>(j)] =
         QuinticSegment(t_s, QuinticState{q_start[j], qd_start[j], qdd_start[j]}, tf,
                        QuinticState{qf_new[j], 0.0, 0.0});

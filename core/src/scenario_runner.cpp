@@ -98,7 +98,7 @@ class ScenarioRun {
     return Eigen::AngleAxisd(relative).angle();
   }
 
-  // p_ik = p_d + g (p_d − p_ee)  (§8.3, notes: EOC)
+  // p_ik = p_d + g (p_d − p_ee)  (§8.3; docs/paper-reading.md §9)
   Vec3 ik_target(bool overcompensate) const {
     if (!overcompensate) return spec_.target_m;
     const Vec3 tip = end_effector_position(model_, q_);
@@ -221,7 +221,7 @@ class ScenarioRun {
         if ((stop = solve(eoc && spec_.eoc.apply_at == EocApplication::EverySolve, new_goal))) break;
         if (servo_.offset_mode() == UpdateOffsetMode::LastTorque) {
           trajectory.evaluate(t, q_desired, qd_desired, qdd_desired);
-          // Notes §4–5: start from the measured q, q̇ and the previous desired q̈.
+          // docs/paper-reading.md §5: start from the measured q, q̇ and the previous desired q̈.
           trajectory.replan_at(t, joints, joint_rates, qdd_desired, new_goal);
           servo_.on_trajectory_update(servo_state_);  // τ_update (§6)
         } else {

@@ -114,7 +114,7 @@ double update_start_percent(double mass_ratio, const HeuristicCoefficients& c) {
 double distance_factor(double delta_e_percent, const HeuristicCoefficients& c) {
   validate(c);
   validate_inputs(0.0, delta_e_percent);
-  return c.k0 - c.k1 * delta_e_percent;  // eq 44 as corrected in the notes
+  return c.k0 - c.k1 * delta_e_percent;  // eq 44 as corrected, docs/paper-reading.md §8
 }
 
 HeuristicSequence heuristic_sequence(double mass_ratio, double delta_e_percent,

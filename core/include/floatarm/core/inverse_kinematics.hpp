@@ -29,7 +29,7 @@ enum class IkMethod { Automatic, ClosedFormTwoLink, DampedLeastSquares };
 
 struct IkOptions {
   IkMethod method = IkMethod::Automatic;
-  bool enforce_joint_limits = false;  // notes §3: off by default
+  bool enforce_joint_limits = false;  // off by default: docs/paper-reading.md §4
   double position_tolerance_m = 1e-9; // DLS convergence on |target − end-effector|
   int max_iterations = 200;           // DLS
   double initial_damping = 1e-3;      // DLS λ (m), adapted up and down

@@ -1,6 +1,6 @@
 #pragma once
 // Independent joint PD/PID servo (paper §6, eqs 28–40) with torque saturation and the
-// τ_update offset applied after trajectory updates (§6, Fig. 5; notes §4–5).
+// τ_update offset applied after trajectory updates (§6, Fig. 5; docs/paper-reading.md §6).
 //
 // Units: per joint, q in rad (revolute) or m (prismatic); torque in N·m or N; nominal
 // inertia in kg·m² or kg. Gains are per joint: K_p in N·m/rad, K_v in N·m·s/rad,
@@ -16,9 +16,9 @@ namespace floatarm::core {
 
 // What happens to the torque at a trajectory update.
 enum class UpdateOffsetMode {
-  // Notes §4–5: the trajectory is replanned from the measured state (zero error right
-  // after the update), so a constant offset equal to the last torque applied before the
-  // update is added until the next update or the end of the movement.
+  // docs/paper-reading.md §6: the trajectory is replanned from the measured state (zero
+  // error right after the update), so a constant offset equal to the last torque applied
+  // before the update is added until the next update or the end of the movement.
   LastTorque,
   // The trajectory is replanned from the previous desired state, the error carries over
   // and no offset is added.

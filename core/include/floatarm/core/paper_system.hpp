@@ -1,6 +1,6 @@
 #pragma once
 // The system of the paper's experiments (§8.1) with the project's default
-// geometry (docs: paper-notes "What the paper does not state"):
+// geometry (docs/paper-reading.md §2):
 //   two revolute links, 2 m and 100 kg each, solid bars;
 //   a 2 m x 2 m square base of mass R_M·(m1 + m2), frame at its centre;
 //   the arm mounted at the middle of the base's top edge, (0, 1 m) in the base frame;

@@ -1,7 +1,7 @@
 #pragma once
 // Quintic joint trajectories (paper §5, eqs 22–27), velocity time scaling (§5)
 // and a multi-joint trajectory that is replanned at inverse-kinematics updates
-// (paper §4, notes §4–5).
+// (paper §4, docs/paper-reading.md §5).
 //
 // Units: a joint coordinate is rad (revolute) or m (prismatic); velocities are
 // per s, accelerations per s²; times are s.
@@ -143,8 +143,9 @@ enum class ReplanStatus {
 
 // One quintic per joint, all on the same [t0, tf]. At an update (replan_at) each joint
 // gets a new segment on [t, tf] that starts from the given state and ends at the new
-// final position at rest, keeping the final time (notes §4–5). Only the current segments
-// are kept: evaluate() before the last replan time returns the held start state.
+// final position at rest, keeping the final time (docs/paper-reading.md §5). Only the
+// current segments are kept: evaluate() before the last replan time returns the held
+// start state.
 // evaluate() and the replans allocate nothing when given vectors or contiguous blocks (an
 // Eigen expression bound to Eigen::Ref<const VecX> becomes a heap temporary).
 class JointTrajectory {
@@ -168,9 +169,9 @@ class JointTrajectory {
   void evaluate(double t_s, Eigen::Ref<VecX> q, Eigen::Ref<VecX> qd, Eigen::Ref<VecX> qdd) const;
 
   // Replans every joint on [t_s, tf] from (q_start, qd_start, qdd_start) to qf_new at rest.
-  // The notes' update uses the measured position and velocity and the previous desired
-  // acceleration (so the tracking error is zero right after it; the servo's τ_update
-  // compensates); UpdateOffsetMode::None replans from the previous desired state instead
+  // The update of docs/paper-reading.md §5 uses the measured position and velocity and the
+  // previous desired acceleration (so the tracking error is zero right after it; the servo's
+  // τ_update compensates); UpdateOffsetMode::None replans from the previous desired state instead
   // (replan_from_desired_at). Throws SpecError for a size mismatch, non-finite values or
   // t_s before the current segments' start. Does not allocate.
   ReplanStatus replan_at(double t_s, const Eigen::Ref<const VecX>& q_start,

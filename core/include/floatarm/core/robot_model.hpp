@@ -52,7 +52,8 @@ class RobotModel {
 
   // Inertia each joint moves with the arm straight (all q_i = 0) and the base
   // fixed: kg·m² about a revolute axis, kg along a prismatic one. The joint
-  // servo scales its per-unit-inertia gains by these (paper eqs 35–36, notes §6).
+  // servo scales its per-unit-inertia gains by these (paper eqs 35–36,
+  // docs/paper-reading.md §6).
   const std::vector<double>& nominal_joint_inertia() const { return nominal_joint_inertia_; }
 
   // A configuration with the base at the origin (identity orientation) and

@@ -2,7 +2,8 @@
 // One scenario of the paper's motion-control method as plain data: the system,
 // where it starts, where the end-effector must go, and every setting of the
 // updating algorithm (§4–10). Every field has a default: the defaults are the
-// paper's set-up as read in the notes (docs/scenario.md lists them with units).
+// paper's set-up, with the project's choices where the paper is silent
+// (docs/paper-reading.md; docs/scenario.md lists them with units).
 
 #include <string>
 
@@ -16,7 +17,7 @@
 namespace floatarm::core {
 
 struct ControllerSpec {
-  double omega_n = 10.0;       // rad/s, joint error natural frequency (eqs 34–36); notes §6
+  double omega_n = 10.0;       // rad/s, joint error ω_n (eqs 34–36); docs/paper-reading.md §6
   double zeta = 1.0;           // damping ratio, 1 = critical (eq 37)
   double ki_per_unit = 0.0;    // 1/s³, integral gain per unit inertia; 0 = PD (the paper's)
   UpdateOffsetMode update_offset = UpdateOffsetMode::LastTorque;  // τ_update of §6
@@ -72,14 +73,14 @@ struct ScenarioSpec {
   EocSpec eoc;
   IkOptions ik;
   // Joint servo period (200 Hz), torques held over it. At 100 Hz the discrete PD with the
-  // straight-arm gains of the notes goes unstable when the arm folds (docs/scenario.md).
+  // straight-arm gains goes unstable when the arm folds (docs/paper-reading.md §7).
   double control_period_s = 0.005;
   IntegratorOptions integrator;
   RecordSpec record;
 };
 
-// The paper's default start (notes) for the paper's two-link planar arm; the
-// neutral configuration for any other model.
+// The default start of docs/paper-reading.md §2 for a two-link planar arm of the paper's
+// kind; the neutral configuration for any other model.
 VecX default_initial_configuration(const RobotModel& model);
 
 // Throws SpecError naming the invalid field (`controller.omega_n: must be > 0`).

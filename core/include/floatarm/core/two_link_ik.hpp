@@ -1,7 +1,7 @@
 #pragma once
 // Closed-form inverse kinematics of a planar two-link arm on a fixed base (paper §3,
-// eqs 16–21 as corrected in the notes), with the branch and representative chosen to
-// stay near the current configuration.
+// eqs 16–21 as corrected in docs/paper-reading.md §4), with the branch and representative
+// chosen to stay near the current configuration.
 //
 // Frame: the arm frame, origin at joint 1, angles counter-clockwise; θ1 is link 1's
 // angle from the frame's x axis, θ2 link 2's angle relative to link 1.

@@ -83,7 +83,7 @@ void validate(const UpdateSchedule& schedule, const std::string& path = "schedul
 // Eq 43: T_u = a0 + a1 (1 − 2^(−R_M / a2)), percent. mass_ratio = R_M >= 0 (+inf allowed).
 double update_start_percent(double mass_ratio, const HeuristicCoefficients& coefficients = {});
 
-// Eq 44 (as corrected in the notes): k_T = k0 − k1 Δe, Δe in [0, 200] percent.
+// Eq 44 (as corrected in docs/paper-reading.md §8): k_T = k0 − k1 Δe, Δe in [0, 200] percent.
 double distance_factor(double delta_e_percent, const HeuristicCoefficients& coefficients = {});
 
 // Eqs 43–50 and the edge cases of docs/update-schedule.md.
