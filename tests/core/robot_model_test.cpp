@@ -76,7 +76,7 @@ TEST(RobotModel, PaperSystemHasThePapersMassPropertiesAndGeometry) {
   EXPECT_DOUBLE_EQ(model.link(0).body.inertia_kgm2(2, 2), 100.0 * 4.0 / 12.0);  // m l²/12
   EXPECT_DOUBLE_EQ(model.base_body().inertia_kgm2(2, 2), 600.0 * 8.0 / 12.0);   // M_B (a²+a²)/12
   const VecX q0 = paper_initial_configuration(model);
-  // Shoulder at the inertial origin, end-effector at (2√2, 0) m (notes' default).
+  // Shoulder at the inertial origin, end-effector at (2√2, 0) m (docs/paper-reading.md §2).
   const Vec3 ee = end_effector_position(model, q0);
   EXPECT_NEAR(ee.x(), 2.0 * std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(ee.y(), 0.0, 1e-12);

@@ -1,5 +1,5 @@
-// The updating algorithm end to end: claims of the paper and of the notes that
-// must hold whatever the tuning, checked on the simulated physics.
+// The updating algorithm end to end: claims of the paper and of docs/paper-reading.md
+// that must hold whatever the tuning, checked on the simulated physics.
 
 #include "floatarm/core/scenario_runner.hpp"
 
@@ -31,7 +31,7 @@ std::vector<Vec3> paper_grid() {
 
 TEST(ScenarioRunner, HeavyBaseWithoutUpdatesReachesTheTargetWithinAMillimetre) {
   // R_M = 1e6: essentially a fixed base, so the single IK solve is right and the
-  // PD servo alone must bring the end-effector there (notes §6: ω_n = 10 rad/s).
+  // PD servo alone must bring the end-effector there (docs/paper-reading.md §6: ω_n = 10 rad/s).
   for (const Vec3& target : {Vec3(1, 1, 0), Vec3(-2, -1, 0), Vec3(2, -2, 0)}) {
     ScenarioSpec spec = paper_scenario(1e6, target.x(), target.y());
     spec.schedule = NoUpdates{};
@@ -81,7 +81,8 @@ TEST(ScenarioRunner, TargetOutsideTheWorkspaceEndsAsUnreachableAtTheFirstMovemen
 }
 
 TEST(ScenarioRunner, JointLimitsEndTheRunWithJointLimit) {
-  // Notes §3: keeping the elbow branch makes θ1 pass 180° for upper-left targets.
+  // docs/paper-reading.md §4: keeping the elbow branch makes θ1 pass 180° for upper-left
+  // targets.
   ScenarioSpec spec = paper_scenario(3.0, -2.0, 1.0);
   for (LinkSpec& link : spec.model.links) {
     link.limits.position_min = -std::numbers::pi;
@@ -104,7 +105,7 @@ TEST(ScenarioRunner, ReplannedTrajectoriesStartAtTheMeasuredStateAndEndAtRest) {
   for (const ScenarioSample& s : result.trajectory) {
     for (double t_update : updates) {
       if (std::abs(s.time_s - t_update) > 1e-9) continue;
-      // Right after an update the desired state is the measured one (notes §4–5).
+      // Right after an update the desired state is the measured one (docs/paper-reading.md §5).
       EXPECT_LT((s.joint_desired - s.q.tail(2)).cwiseAbs().maxCoeff(), 1e-12);
       EXPECT_LT((s.joint_velocity_desired - s.v.tail(2)).cwiseAbs().maxCoeff(), 1e-12);
       ++checked;

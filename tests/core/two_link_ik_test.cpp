@@ -23,7 +23,8 @@ void expect_reaches(const TwoLinkArm& arm, const TwoLinkIkResult& r, const Vec2&
 }
 
 TEST(TwoLinkIk, ForwardKinematicsOfTheDefaultStart) {
-  // θ1 = 45°, θ2 = −90° with 2 m links: the end-effector at (2√2, 0) m (notes' defaults).
+  // θ1 = 45°, θ2 = −90° with 2 m links: the end-effector at (2√2, 0) m (the default start,
+  // docs/paper-reading.md §2).
   const Vec2 p = two_link_forward({2.0, 2.0}, kPi / 4, -kPi / 2);
   EXPECT_NEAR(p.x(), 2.0 * std::sqrt(2.0), 1e-15);
   EXPECT_NEAR(p.y(), 0.0, 1e-15);

@@ -69,7 +69,7 @@ TEST(UpdateSchedule, DistanceFactorEq44RunsFrom1p2To0p8) {
 }
 
 // ---------------------------------------------------------------------------------------
-// The notes' worked values (paper coefficients, T_last = 96)
+// The worked values of docs/paper-reading.md §8 (paper coefficients, T_last = 96)
 
 TEST(UpdateSchedule, WorkedValueMassRatio3) {
   const auto h = heuristic_sequence(3.0, 100.0);

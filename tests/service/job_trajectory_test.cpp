@@ -89,7 +89,7 @@ TEST(JobTrajectory, ArmPolylineIsTheRigidArmAtTheRecordedPositions) {
       EXPECT_NEAR(distance(chain[s - 1], chain[s]), distance(first[s - 1], first[s]), 1e-9);
     }
   }
-  // The paper's links are 2 m each (notes: l1 = l2 = 2 m).
+  // The paper's links are 2 m each (§8.1; docs/paper-reading.md §2).
   EXPECT_NEAR(distance(first[first.size() - 2], first.back()), 2.0, 1e-12);
 }
 

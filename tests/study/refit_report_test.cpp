@@ -123,7 +123,8 @@ TEST(RefitReport, TheMarkdownHasEverySectionBothGridsAndBothCoefficientSets) {
   EXPECT_TRUE(contains(md, "| validation | paper | "));
   EXPECT_TRUE(contains(md, "| validation | fitted | "));
   EXPECT_TRUE(contains(md, "| 3 | training | "));
-  // Fig. 14 at R_M = 3 with the paper's T_u (the notes' worked value), Fig. 15 at Δe = 100 %.
+  // Fig. 14 at R_M = 3 with the paper's T_u (the worked value of docs/paper-reading.md §8),
+  // Fig. 15 at Δe = 100 %.
   EXPECT_TRUE(contains(md, "| 3 | 59.53 | "));
   EXPECT_TRUE(contains(md, "| 100 | 1.000 | "));
   // Fig. 16: the paper's sequence at R_M = 3, Δe = 100 % (14 updates from 56.4 % to 96 %).
