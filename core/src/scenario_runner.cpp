@@ -241,7 +241,7 @@ class ScenarioRun {
         break;
       }
       // EN_j = ∫ Σ|τ_i q̇_i| dt with τ held over the period: Σ|τ_i||Δq_i|
-      // (exact while no joint reverses within one 10 ms period).
+      // (exact while no joint reverses within one control period, 5 ms by default).
       movement.energy_J += (torque.cwiseAbs().array() * (q_.tail(n) - joints).cwiseAbs().array()).sum();
       track_base(v_before, dt);
       if ((k + 1) % kIntegrityCheckEvery == 0 || k + 1 == periods) {

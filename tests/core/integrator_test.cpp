@@ -106,7 +106,7 @@ TEST(Integrator, SpatialMomentumCenterOfMassAndEnergyAreConservedOver30s) {
 }
 
 TEST(Integrator, DefaultStepConservesMomentumToAboutOnePartInAMillion) {
-  // The default (10 ms RK4, one step per control period) is what scenarios use;
+  // The default (5 ms RK4, one step per control period) is what scenarios use;
   // state what it gives so nobody mistakes it for the 1 ms bound above.
   std::mt19937_64 rng(13);
   const RobotModel model(paper_model_spec(3.0));
