@@ -15,7 +15,8 @@
 
 namespace floatarm::core::detail {
 
-// §8.3: p_ik = p_d + g (p_d − p_ee), all in the inertial frame, m; g in (0, 1].
+// §8.3 (docs/paper-reading.md §9): p_ik = p_d + g (p_d − p_ee), all in the inertial frame,
+// m; g in (0, 1].
 Vec3 overcompensated_target(const Vec3& desired_m, const Vec3& end_effector_m, double gain);
 
 // Which IK solves overcompensate (EocSpec), movement by movement.

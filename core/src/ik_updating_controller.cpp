@@ -88,7 +88,7 @@ std::optional<Stop> IkUpdatingController::control(long tick, const VecX& q, cons
     if (std::optional<Stop> stop = solve(eoc_at_updates_, q, goal_)) return stop;
     if (servo_.offset_mode() == UpdateOffsetMode::LastTorque) {
       trajectory_.evaluate_unchecked(t, q_desired_, qd_desired_, qdd_desired_);
-      // Notes §4–5: start from the measured q, q̇ and the previous desired q̈.
+      // docs/paper-reading.md §5: start from the measured q, q̇ and the previous desired q̈.
       trajectory_.replan_at(t, joints, joint_rates, qdd_desired_, goal_);
       servo_.on_trajectory_update(servo_state_);  // τ_update (§6)
     } else {

@@ -30,7 +30,7 @@ class IkUpdatingController {
                                      MovementPlan& plan);
 
   // Control period `tick`: at an update tick, solve again from the measured state and replan
-  // to the new solution (notes §4–5; sets `updated`); then the servo's torque (n) along the
+  // to the new solution (docs/paper-reading.md §5; sets `updated`); then the servo's torque (n) along the
   // trajectory (§6, eq 32).
   std::optional<Stop> control(long tick, const VecX& q, const VecX& v, VecX& torque, bool& updated);
 

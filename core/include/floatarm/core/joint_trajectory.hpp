@@ -1,6 +1,6 @@
 #pragma once
 // A multi-joint quintic trajectory that is replanned at inverse-kinematics updates
-// (paper §4–5, eqs 22–27; notes §4–5).
+// (paper §4–5, eqs 22–27; docs/paper-reading.md §5).
 //
 // Units: a joint coordinate is rad (revolute) or m (prismatic); velocities are
 // per s, accelerations per s²; times are s.
@@ -20,8 +20,9 @@ enum class ReplanStatus {
 
 // One quintic per joint, all on the same [t0, tf]. At an update (replan_at) each joint
 // gets a new segment on [t, tf] that starts from the given state and ends at the new
-// final position at rest, keeping the final time (notes §4–5). Only the current segments
-// are kept: evaluate() before the last replan time returns the held start state.
+// final position at rest, keeping the final time (docs/paper-reading.md §5). Only the
+// current segments are kept: evaluate() before the last replan time returns the held
+// start state.
 // evaluate() and the replans allocate nothing when given vectors or contiguous blocks (an
 // Eigen expression bound to Eigen::Ref<const VecX> becomes a heap temporary).
 class JointTrajectory {
@@ -47,8 +48,8 @@ class JointTrajectory {
                           Eigen::Ref<VecX> qdd) const;
 
   // Replans every joint on [t_s, tf] from (q_start, qd_start, qdd_start) to qf_new at rest.
-  // The notes' update uses the measured position and velocity and the previous desired
-  // acceleration (so the tracking error is zero right after it; the servo's τ_update
+  // The update of docs/paper-reading.md §5 uses the measured position and velocity and the
+  // previous desired acceleration (so the tracking error is zero right after it; the servo's τ_update
   // compensates); UpdateOffsetMode::None replans from the previous desired state instead
   // (replan_from_desired_at). Throws SpecError for a size mismatch, non-finite values or
   // t_s before the current segments' start, once for all joints. Does not allocate.
