@@ -190,9 +190,9 @@ void timing(std::ostringstream& md, const ReproductionResults& r) {
     md << "| " << names[i] << " | " << r.timing[i].num_updates << " | "
        << fmt(first_error_cm(r.timing[i]), "%.1f") << " cm | " << paper[i] << " |\n";
   }
-  md << "\nThe paper's text is ambiguous here (notes §9.1): it calls the 12 cm case \"2.5 % "
-        "starting at 80 % (two updates)\" and later quotes 41 cm for multiple updates starting "
-        "at 80 %. Both readings are shown.\n\n";
+  md << "\nThe paper's text is ambiguous here (docs/paper-reading.md §8): it calls the 12 cm "
+        "case \"2.5 % starting at 80 % (two updates)\" and later quotes 41 cm for multiple "
+        "updates starting at 80 %. Both readings are shown.\n\n";
 }
 
 void fig13(std::ostringstream& md, const ReproductionResults& r) {
@@ -259,8 +259,9 @@ void formulas(std::ostringstream& md) {
     }
     md << " |\n";
   }
-  md << "\nThe notes' worked values (R_M = 3: T_u = 59.53, 14 updates from 56.42 % to 96 %; "
-        "R_M = 25: T_u = 78.98, 6 updates from 74.88 % to 96 %) are unit tests.\n\n";
+  md << "\nThe worked values of docs/paper-reading.md §8 (R_M = 3: T_u = 59.53, 14 updates "
+        "from 56.42 % to 96 %; R_M = 25: T_u = 78.98, 6 updates from 74.88 % to 96 %) are "
+        "unit tests.\n\n";
 }
 
 // ---- the claims, one paragraph each (paper_claims.hpp judges them) ---------
@@ -347,8 +348,9 @@ void claims(std::ostringstream& md, const ReproductionResults& r) {
   unreachable_claim(md, r);
   fig13_claim(md, r);
   md << "Why numbers differ: the paper's initial configuration, target frame, servo gains and "
-        "control rate are not stated; this build uses the notes' defaults and was not tuned to "
-        "the paper's numbers. Compare trends and orders of magnitude, not digits.\n";
+        "control rate are not stated; this build uses the defaults of docs/paper-reading.md "
+        "and was not tuned to the paper's numbers. Compare trends and orders of magnitude, not "
+        "digits.\n";
 }
 
 }  // namespace
