@@ -48,22 +48,22 @@ Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std
   return Finished::WithOutcome;
 }
 
+CancelResult cancel_check(sqlite::Connection& connection, const char* table, std::int64_t id) {
+  CancelResult result;
+  auto query = connection.prepare(std::string("SELECT state FROM ") + table + " WHERE id = ?1");
+  query->bind(1, id);
+  if (!query->step()) return result;
+  result.found = true;
+  result.state = read_state(*query, 0);
+  result.conflict = is_final(result.state);
+  return result;
+}
+
 CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table,
                          std::int64_t id) {
   sqlite::Transaction transaction(connection);
-  CancelResult result;
-  {
-    auto query = connection.prepare(std::string("SELECT state FROM ") + table.name +
-                                    " WHERE id = ?1");
-    query->bind(1, id);
-    if (!query->step()) return result;
-    result.found = true;
-    result.state = read_state(*query, 0);
-  }
-  if (is_final(result.state)) {
-    result.conflict = true;
-    return result;
-  }
+  CancelResult result = cancel_check(connection, table.name, id);
+  if (!result.found || result.conflict) return result;
   if (result.state == State::Queued) {
     auto cancel = connection.prepare(
         std::string("UPDATE ") + table.name +

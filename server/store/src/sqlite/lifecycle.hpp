@@ -99,6 +99,10 @@ enum class Finished {
 Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
                      const std::string& worker, const UnitOutcome& outcome);
 
+// Where a cancel of row `id` of `table` (a unit table or sweeps) starts:
+// not found, final (a conflict: nothing to change), or the state to act on.
+CancelResult cancel_check(sqlite::Connection& connection, const char* table, std::int64_t id);
+
 // Queued -> cancelled at once; running -> cancel_requested, which the worker
 // honours when it finishes; final -> a conflict, nothing changed.
 CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id);

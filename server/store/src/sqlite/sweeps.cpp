@@ -131,18 +131,8 @@ std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::strin
 CancelResult SqliteStore::cancel_sweep(std::int64_t id) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
-  CancelResult result;
-  {
-    auto query = connection->prepare("SELECT state FROM sweeps WHERE id = ?1");
-    query->bind(1, id);
-    if (!query->step()) return result;
-    result.found = true;
-    result.state = read_state(*query, 0);
-  }
-  if (is_final(result.state)) {
-    result.conflict = true;
-    return result;
-  }
+  CancelResult result = cancel_check(*connection, "sweeps", id);
+  if (!result.found || result.conflict) return result;
   const TimeMs now = now_ms();
   CountDelta delta;
   {
