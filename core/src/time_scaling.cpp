@@ -110,14 +110,18 @@ TimeScalingResult scale_segment(const QuinticState& start, const QuinticState& e
   auto peak_at = [&](double T) { return QuinticSegment(0.0, start, T, end).peak_speed().speed; };
   const double lower = std::min(nominal_duration_s, max_duration_s);
 
-  if (std::abs(start.qd) > max_speed || std::abs(end.qd) > max_speed) {
+  // No duration meets the limit: the nominal one is kept, with why.
+  const auto infeasible_result = [&](const char* message) {
     TimeScalingResult result;
     result.status = TimeScalingStatus::SpeedLimitInfeasible;
     result.duration_s = lower;
     result.peak_speed = peak_at(lower);
     result.limiting_joint = 0;
-    result.message = "a boundary speed exceeds the speed limit; no duration satisfies it";
+    result.message = message;
     return result;
+  };
+  if (std::abs(start.qd) > max_speed || std::abs(end.qd) > max_speed) {
+    return infeasible_result("a boundary speed exceeds the speed limit; no duration satisfies it");
   }
 
   double t_speed = 0.0;
@@ -133,13 +137,8 @@ TimeScalingResult scale_segment(const QuinticState& start, const QuinticState& e
       infeasible = T;
     }
     if (feasible < 0.0) {
-      TimeScalingResult result;
-      result.status = TimeScalingStatus::SpeedLimitInfeasible;
-      result.duration_s = lower;
-      result.peak_speed = peak_at(lower);
-      result.limiting_joint = 0;
-      result.message = "no duration up to 1e6 times the nominal one satisfies the speed limit";
-      return result;
+      return infeasible_result(
+          "no duration up to 1e6 times the nominal one satisfies the speed limit");
     }
     while (feasible - infeasible > 1e-12 * feasible) {
       const double mid = 0.5 * (feasible + infeasible);
