@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numeric>
 #include <sstream>
 
 #include "floatarm/study/field_registry.hpp"
+#include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
 namespace {
@@ -22,12 +22,6 @@ std::string number(double v) {
 }
 
 // Mean summed in sorted order (independent of the order points arrive in).
-double sorted_mean(std::vector<double> values) {
-  if (values.empty()) return kNaN;
-  std::sort(values.begin(), values.end());
-  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
-}
-
 std::string value_label(const SweepGrid& grid, std::size_t axis, std::uint64_t c) {
   const AxisInfo& info = grid.axes()[axis];
   switch (info.kind) {
@@ -126,9 +120,9 @@ GroupAggregate aggregate_group(const std::vector<const PointResult*>& points) {
       g.points > 0 ? static_cast<double>(g.reached) / static_cast<double>(g.points) : kNaN;
   g.first_error_m = summarize(std::move(first));
   g.final_error_m = summarize(std::move(final));
-  g.mean_servos = sorted_mean(std::move(servos));
-  g.mean_num_updates = sorted_mean(std::move(updates));
-  g.mean_energy_J = sorted_mean(std::move(energy));
+  g.mean_servos = mean(std::move(servos));
+  g.mean_num_updates = mean(std::move(updates));
+  g.mean_energy_J = mean(std::move(energy));
   return g;
 }
 

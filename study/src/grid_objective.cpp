@@ -2,18 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "floatarm/core/spec_error.hpp"
+#include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
 namespace {
-
-double sorted_mean(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
-}
 
 void non_negative(double value, const std::string& path) {
   if (!(std::isfinite(value) && value >= 0.0)) {
@@ -67,9 +62,9 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec,
     throw std::runtime_error("every point of the grid failed; the first: " + first_failure);
   }
   c.error_m = statistic(errors, spec.statistic);
-  c.mean_num_updates = sorted_mean(updates);
-  c.mean_energy_J = sorted_mean(energy);
-  c.mean_servos = sorted_mean(servos);
+  c.mean_num_updates = mean(updates);
+  c.mean_energy_J = mean(energy);
+  c.mean_servos = mean(servos);
   out.value = c.error_m + spec.num_updates_weight_m * c.mean_num_updates +
               spec.energy_weight_m_per_J * c.mean_energy_J + spec.servos_weight_m * c.mean_servos;
   return out;
