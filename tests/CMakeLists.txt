@@ -79,3 +79,18 @@ if(FLOATARM_BROWSER_TESTS)
       --artifacts ${CMAKE_BINARY_DIR}/web-test-artifacts)
   set_tests_properties(web_dashboard PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
 endif()
+
+# Build facts: with the service's settings, neither nlohmann-json nor the
+# codec's JSON-level headers can be used (server/CMakeLists.txt). Each probe is
+# built by its test, which passes only when the compiler refuses it for that reason.
+foreach(probe service_uses_nlohmann service_uses_codec_json)
+  add_executable(floatarm_probe_${probe} EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/build/${probe}.cpp)
+  target_link_libraries(floatarm_probe_${probe} PRIVATE floatarm_service)
+  floatarm_without_json(floatarm_probe_${probe})
+  add_test(NAME build_${probe}_is_refused
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target floatarm_probe_${probe})
+endforeach()
+set_tests_properties(build_service_uses_nlohmann_is_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "nlohmann[^ ]* has not been declared")
+set_tests_properties(build_service_uses_codec_json_is_refused PROPERTIES
+  PASS_REGULAR_EXPRESSION "json_scenario.hpp: No such file or directory")
