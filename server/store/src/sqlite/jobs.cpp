@@ -34,10 +34,9 @@ bool SqliteStore::finish_job(std::int64_t id, const std::string& worker,
     throw std::logic_error("finish_job: the outcome must be succeeded or failed");
   }
   return impl_->writes.run([&](sqlite::Connection& connection) {
-    const Finished finished = finish_unit(connection, kJobsTable, id, worker, outcome);
+    const Finished finished = finish_unit(connection, kJobsTable, id, worker, outcome,
+                                          "summary_json", outcome.summary_json);
     if (finished != Finished::WithOutcome) return finished == Finished::Cancelled;
-    auto summary = connection.prepare("UPDATE jobs SET summary_json = ?2 WHERE id = ?1");
-    summary->bind(1, id).bind(2, outcome.summary_json).run();
     if (!outcome.trajectory_json.empty()) {
       auto trajectory = connection.prepare(
           "INSERT OR REPLACE INTO job_trajectories (job_id, body) VALUES (?1, ?2)");

@@ -19,7 +19,8 @@ std::int64_t sql_limit(const Page& page) { return clamp_to_int64(page.limit); }
 std::int64_t sql_offset(const Page& page) { return clamp_to_int64(page.offset); }
 
 Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
-                     const std::string& worker, const UnitOutcome& outcome) {
+                     const std::string& worker, const UnitOutcome& outcome,
+                     const char* extra_column, std::string_view extra_value) {
   bool cancel_requested = false;
   {
     auto held = connection.prepare(std::string("SELECT cancel_requested FROM ") + table.name +
@@ -35,16 +36,19 @@ Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std
     cancel->bind(1, id).bind(2, now).run();
     return Finished::Cancelled;
   }
-  auto finish = connection.prepare(std::string("UPDATE ") + table.name +
-                                   " SET state = ?2, finished_ms = ?3, error = ?4, "
-                                   "error_field = ?5, result_json = ?6 WHERE id = ?1");
+  auto finish = connection.prepare(
+      std::string("UPDATE ") + table.name +
+      " SET state = ?2, finished_ms = ?3, error = ?4, error_field = ?5, result_json = ?6" +
+      (extra_column ? std::string(", ") + extra_column + " = ?7" : std::string()) +
+      " WHERE id = ?1");
   finish->bind(1, id)
       .bind(2, to_string(outcome.state))
       .bind(3, now)
       .bind(4, outcome.error)
       .bind(5, outcome.error_field)
-      .bind(6, outcome.result_json)
-      .run();
+      .bind(6, outcome.result_json);
+  if (extra_column) finish->bind(7, extra_value);
+  finish->run();
   return Finished::WithOutcome;
 }
 

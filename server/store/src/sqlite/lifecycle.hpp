@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "floatarm/server/store/rows.hpp"
 #include "sqlite_connection.hpp"
@@ -94,10 +95,13 @@ enum class Finished {
 };
 
 // Ends a unit running under `worker` with `outcome`, in the caller's
-// transaction. The caller writes what only its kind has (a job's summary and
-// trajectory) when the result is WithOutcome.
+// transaction, in one UPDATE that also sets `extra_column` (a column only its
+// kind has, a job's summary) to `extra_value` when one is named. The caller
+// writes the rest of what its kind has (a job's trajectory) when the result
+// is WithOutcome.
 Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
-                     const std::string& worker, const UnitOutcome& outcome);
+                     const std::string& worker, const UnitOutcome& outcome,
+                     const char* extra_column = nullptr, std::string_view extra_value = {});
 
 // Where a cancel of row `id` of `table` (a unit table or sweeps) starts:
 // not found, final (a conflict: nothing to change), or the state to act on.
