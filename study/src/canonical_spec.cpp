@@ -9,6 +9,8 @@
 #include <cstring>
 #include <variant>
 
+#include "floatarm/study/coefficients.hpp"
+
 namespace floatarm::study {
 namespace {
 
@@ -84,7 +86,7 @@ void write(Writer& w, const ModelSpec& m) {
 }
 
 void write(Writer& w, const HeuristicCoefficients& c) {
-  for (double v : {c.a0, c.a1, c.a2, c.k0, c.k1, c.c0, c.c1, c.divisor, c.t_last}) w.real(v);
+  for (const CoefficientInfo& info : kCoefficientTable) w.real(c.*info.member);
 }
 
 void write(Writer& w, const UpdateSchedule& schedule) {

@@ -2,7 +2,6 @@
 
 #include <nlopt.h>
 
-#include <array>
 #include <cmath>
 
 #include "floatarm/core/spec_error.hpp"
@@ -11,11 +10,6 @@ namespace floatarm::study {
 namespace {
 
 using core::SpecError;
-
-constexpr std::array<Algorithm, 11> kAlgorithms = {
-    Algorithm::Bobyqa,     Algorithm::Cobyla, Algorithm::Sbplx,   Algorithm::Newuoa,
-    Algorithm::NelderMead, Algorithm::Praxis, Algorithm::DirectL, Algorithm::Crs2Lm,
-    Algorithm::Isres,      Algorithm::Esch,   Algorithm::Mlsl};
 
 void validate(const StoppingCriteria& s, const std::string& path, bool needs_budget) {
   if (s.max_evaluations < 0) throw SpecError(path + ".max_evaluations", "must be >= 0");
@@ -47,70 +41,20 @@ void check_dimension(Algorithm algorithm, int dimension, const std::string& path
 
 }  // namespace
 
-std::string_view to_string(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::Bobyqa:
-      return "BOBYQA";
-    case Algorithm::Cobyla:
-      return "COBYLA";
-    case Algorithm::Sbplx:
-      return "SBPLX";
-    case Algorithm::Newuoa:
-      return "NEWUOA";
-    case Algorithm::NelderMead:
-      return "NELDERMEAD";
-    case Algorithm::Praxis:
-      return "PRAXIS";
-    case Algorithm::DirectL:
-      return "DIRECT_L";
-    case Algorithm::Crs2Lm:
-      return "CRS2_LM";
-    case Algorithm::Isres:
-      return "ISRES";
-    case Algorithm::Esch:
-      return "ESCH";
-    case Algorithm::Mlsl:
-      return "MLSL";
-  }
-  return "?";
-}
+std::string_view to_string(Algorithm algorithm) { return info(algorithm).name; }
 
 std::optional<Algorithm> algorithm_from_name(std::string_view name) {
-  for (Algorithm a : kAlgorithms) {
-    if (to_string(a) == name) return a;
+  for (const AlgorithmInfo& a : kAlgorithmTable) {
+    if (a.name == name) return a.algorithm;
   }
   return std::nullopt;
 }
 
-bool is_global(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::DirectL:
-    case Algorithm::Crs2Lm:
-    case Algorithm::Isres:
-    case Algorithm::Esch:
-    case Algorithm::Mlsl:
-      return true;
-    default:
-      return false;
-  }
-}
+bool is_global(Algorithm algorithm) { return info(algorithm).global; }
 
-bool is_stochastic(Algorithm algorithm) {
-  return algorithm == Algorithm::Crs2Lm || algorithm == Algorithm::Isres ||
-         algorithm == Algorithm::Esch || algorithm == Algorithm::Mlsl;
-}
+bool is_stochastic(Algorithm algorithm) { return info(algorithm).stochastic; }
 
-int min_dimension(Algorithm algorithm) {
-  // NLopt: NEWUOA refuses n < 2; BOBYQA ends roundoff_limited and PRAXIS does not move for n = 1.
-  switch (algorithm) {
-    case Algorithm::Bobyqa:
-    case Algorithm::Newuoa:
-    case Algorithm::Praxis:
-      return 2;
-    default:
-      return 1;
-  }
-}
+int min_dimension(Algorithm algorithm) { return info(algorithm).min_dimension; }
 
 void validate(const OptimizerSpec& spec, int dimension, const std::string& path) {
   check_dimension(spec.algorithm, dimension, path + ".algorithm");

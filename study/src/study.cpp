@@ -6,6 +6,8 @@
 #include <memory>
 #include <nlopt.hpp>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "evaluation_recorder.hpp"
 #include "floatarm/core/spec_error.hpp"
@@ -16,32 +18,12 @@ namespace {
 
 using core::SpecError;
 
+// NLopt's algorithm by its own name in the table (AlgorithmInfo::nlopt).
 nlopt::algorithm nlopt_algorithm(Algorithm algorithm) {
-  switch (algorithm) {
-    case Algorithm::Bobyqa:
-      return nlopt::LN_BOBYQA;
-    case Algorithm::Cobyla:
-      return nlopt::LN_COBYLA;
-    case Algorithm::Sbplx:
-      return nlopt::LN_SBPLX;
-    case Algorithm::Newuoa:
-      return nlopt::LN_NEWUOA_BOUND;
-    case Algorithm::NelderMead:
-      return nlopt::LN_NELDERMEAD;
-    case Algorithm::Praxis:
-      return nlopt::LN_PRAXIS;
-    case Algorithm::DirectL:
-      return nlopt::GN_DIRECT_L;
-    case Algorithm::Crs2Lm:
-      return nlopt::GN_CRS2_LM;
-    case Algorithm::Isres:
-      return nlopt::GN_ISRES;
-    case Algorithm::Esch:
-      return nlopt::GN_ESCH;
-    case Algorithm::Mlsl:
-      return nlopt::G_MLSL_LDS;
-  }
-  return nlopt::LN_BOBYQA;
+  const std::string name(info(algorithm).nlopt);
+  const int code = nlopt_algorithm_from_string(name.c_str());
+  if (code < 0) throw std::logic_error("NLopt has no algorithm named " + name);
+  return static_cast<nlopt::algorithm>(code);
 }
 
 void set_stopping(nlopt::opt& opt, const StoppingCriteria& s) {

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string_view>
+#include <vector>
+
 #include "floatarm/core/spec_error.hpp"
 
 namespace floatarm::study {
@@ -23,6 +26,30 @@ TEST(Coefficients, NamesRoundTripAndMatchTheMembers) {
   EXPECT_EQ(h.t_last, 97.0);
   EXPECT_EQ(paper_value(Coefficient::A2), 15.0);
   EXPECT_EQ(paper_value(Coefficient::K1), 0.002);
+}
+
+TEST(Coefficients, TheTableHasThePapersValuesAndTheDocumentedBounds) {
+  // docs/study.md's table, and the paper's values (§9.1) as core has them.
+  const std::vector<std::string_view> names = {"a0", "a1", "a2",      "k0",    "k1",
+                                               "c0", "c1", "divisor", "t_last"};
+  const std::vector<double> paper = {55, 35, 15, 1.2, 0.002, 25, 60, 20, 96};
+  const std::vector<Bounds> bounds = {{20, 65}, {0, 35},  {1, 100}, {0.5, 2.0}, {-0.002, 0.002},
+                                      {1, 60},  {20, 90}, {5, 60},  {80, 100}};
+  ASSERT_EQ(kCoefficientTable.size(), names.size());
+  for (std::size_t i = 0; i < kCoefficientTable.size(); ++i) {
+    const CoefficientInfo& row = kCoefficientTable[i];
+    EXPECT_EQ(row.name, names[i]);
+    EXPECT_EQ(kAllCoefficients[i], row.coefficient);
+    EXPECT_EQ(&info(row.coefficient), &row);
+    EXPECT_EQ(paper_value(row.coefficient), paper[i]) << row.name;
+    EXPECT_EQ(default_bounds(row.coefficient).lower, bounds[i].lower) << row.name;
+    EXPECT_EQ(default_bounds(row.coefficient).upper, bounds[i].upper) << row.name;
+    EXPECT_FALSE(row.symbol.empty() || row.unit.empty() || row.equation.empty() ||
+                 row.meaning.empty())
+        << row.name;
+  }
+  EXPECT_EQ(info(Coefficient::TLast).symbol, "T_last");
+  EXPECT_EQ(info(Coefficient::K1).unit, "1/%");
 }
 
 TEST(Coefficients, EveryCornerOfTheDefaultBoxIsAValidHeuristic) {

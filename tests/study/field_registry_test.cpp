@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <set>
+#include <string>
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/canonical_spec.hpp"
+#include "floatarm/study/coefficients.hpp"
 
 namespace floatarm::study {
 namespace {
@@ -73,6 +75,23 @@ TEST(FieldRegistry, PathsAreTheMemberNames) {
   EXPECT_EQ(s.mass_ratio_estimate, 4.0);
   EXPECT_EQ(std::get<core::HeuristicUpdates>(s.schedule).coefficients.divisor, 10.0);
   EXPECT_EQ(s.integrator.substeps, 2);
+}
+
+// The registry spells its schedule paths from the members (field_registry.cpp):
+// each coefficient of the table is there, in both schedules, and sets its member.
+TEST(FieldRegistry, EveryCoefficientOfTheTableIsAField) {
+  for (const CoefficientInfo& c : kCoefficientTable) {
+    for (const std::string slot : {"schedule", "servoing.schedule"}) {
+      const std::string path = slot + ".coefficients." + std::string(c.name);
+      const FieldInfo* field = find_field(path);
+      ASSERT_NE(field, nullptr) << path;
+      core::ScenarioSpec s = scenario_for(*field);
+      set_field(s, path, 42.5);
+      const core::UpdateSchedule& schedule = slot == "schedule" ? s.schedule : s.servoing.schedule;
+      EXPECT_EQ(get(std::get<core::HeuristicUpdates>(schedule).coefficients, c.coefficient), 42.5)
+          << path;
+    }
+  }
 }
 
 TEST(FieldRegistry, BadUseNamesThePath) {

@@ -6,11 +6,15 @@
 #include "floatarm/study/study.hpp"
 
 #include <gtest/gtest.h>
+#include <nlopt.h>
 
 #include <bit>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/quadratic_objective.hpp"
@@ -295,6 +299,35 @@ TEST(Study, RoundoffLimitedIsReportedAsSuchAndTheBestIsKept) {
   EXPECT_EQ(r.best->objective, min_recorded(store.load()));
   EXPECT_EQ(store.size(), r.evaluations);
   EXPECT_LT(r.evaluations, 200u);
+}
+
+TEST(OptimizerNames, TheAlgorithmTableNamesNloptsAlgorithms) {
+  const std::vector<std::string_view> names = {"BOBYQA",     "COBYLA", "SBPLX",    "NEWUOA",
+                                               "NELDERMEAD", "PRAXIS", "DIRECT_L", "CRS2_LM",
+                                               "ISRES",      "ESCH",   "MLSL"};
+  ASSERT_EQ(kAlgorithmTable.size(), names.size());
+  for (std::size_t i = 0; i < kAlgorithmTable.size(); ++i) {
+    const AlgorithmInfo& row = kAlgorithmTable[i];
+    EXPECT_EQ(row.name, names[i]);
+    EXPECT_EQ(algorithm_from_name(row.name), row.algorithm);
+    EXPECT_EQ(to_string(row.algorithm), row.name);
+    // NLopt knows the name, and its prefix agrees: L(ocal) or G(lobal), N(o derivatives).
+    EXPECT_GE(nlopt_algorithm_from_string(std::string(row.nlopt).c_str()), 0) << row.nlopt;
+    EXPECT_EQ(row.nlopt.front(), row.global ? 'G' : 'L') << row.nlopt;
+    EXPECT_TRUE(!row.stochastic || row.global) << row.name;
+    EXPECT_FALSE(row.description.empty()) << row.name;
+  }
+  EXPECT_EQ(info(Algorithm::Newuoa).nlopt, "LN_NEWUOA_BOUND");
+  EXPECT_EQ(info(Algorithm::Mlsl).nlopt, "G_MLSL_LDS");
+  for (Algorithm a : {Algorithm::Bobyqa, Algorithm::Newuoa, Algorithm::Praxis}) {
+    EXPECT_EQ(min_dimension(a), 2) << to_string(a);
+  }
+  for (Algorithm a : {Algorithm::Crs2Lm, Algorithm::Isres, Algorithm::Esch, Algorithm::Mlsl}) {
+    EXPECT_TRUE(is_stochastic(a)) << to_string(a);
+  }
+  EXPECT_FALSE(is_stochastic(Algorithm::DirectL));
+  EXPECT_TRUE(is_global(Algorithm::DirectL));
+  EXPECT_FALSE(is_global(Algorithm::Sbplx));
 }
 
 TEST(OptimizerNames, EveryAlgorithmAndResultHasItsNloptName) {

@@ -1,7 +1,9 @@
 #pragma once
-// Which NLopt derivative-free algorithm a study runs, when it stops, and how
-// NLopt's result codes are named (docs/study.md lists them all).
+// Which NLopt derivative-free algorithm a study runs (the table of them), when
+// it stops, and how NLopt's result codes are named (docs/study.md).
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -9,10 +11,6 @@
 
 namespace floatarm::study {
 
-// By NLopt name without the prefix. Local: BOBYQA, COBYLA, SBPLX, NEWUOA
-// (NLopt's NEWUOA_BOUND, the bound-constrained variant), NELDERMEAD, PRAXIS.
-// Global: DIRECT_L, CRS2_LM, ISRES, ESCH, MLSL (NLopt's G_MLSL_LDS: low-
-// discrepancy starts, each polished by `local_algorithm`).
 enum class Algorithm {
   Bobyqa,
   Cobyla,
@@ -26,6 +24,57 @@ enum class Algorithm {
   Esch,
   Mlsl,
 };
+
+// One row of kAlgorithmTable.
+struct AlgorithmInfo {
+  Algorithm algorithm;
+  std::string_view name;   // in a study document: NLopt's name without the prefix
+  std::string_view nlopt;  // NLopt's own name (nlopt_algorithm_from_string)
+  bool global;             // a global search; else a local one from the start
+  bool stochastic;         // seeded by OptimizerSpec::seed, sized by population
+  int min_dimension;       // the fewest coefficients it can fit
+  std::string_view description;
+};
+
+// The one table of the NLopt derivative-free algorithms a study may run, which
+// the codec, the OpenAPI document, the CLI help and the dashboard (GET
+// /api/v1/coefficients) take them from. min_dimension: NLopt's NEWUOA refuses
+// n < 2; BOBYQA ends roundoff_limited and PRAXIS does not move for n = 1.
+inline constexpr std::array<AlgorithmInfo, 11> kAlgorithmTable = {{
+    {Algorithm::Bobyqa, "BOBYQA", "LN_BOBYQA", false, false, 2,
+     "Powell's bound-constrained quadratic-model trust region"},
+    {Algorithm::Cobyla, "COBYLA", "LN_COBYLA", false, false, 1,
+     "Powell's constrained optimisation by linear approximations"},
+    {Algorithm::Sbplx, "SBPLX", "LN_SBPLX", false, false, 1,
+     "Rowan's Subplex: Nelder-Mead on a sequence of subspaces"},
+    {Algorithm::Newuoa, "NEWUOA", "LN_NEWUOA_BOUND", false, false, 2,
+     "Powell's NEWUOA quadratic model, NLopt's bound-constrained variant"},
+    {Algorithm::NelderMead, "NELDERMEAD", "LN_NELDERMEAD", false, false, 1,
+     "the Nelder-Mead simplex"},
+    {Algorithm::Praxis, "PRAXIS", "LN_PRAXIS", false, false, 2, "Brent's principal-axis method"},
+    {Algorithm::DirectL, "DIRECT_L", "GN_DIRECT_L", true, false, 1,
+     "DIRECT-L: dividing rectangles, locally biased; deterministic"},
+    {Algorithm::Crs2Lm, "CRS2_LM", "GN_CRS2_LM", true, true, 1,
+     "controlled random search with local mutation"},
+    {Algorithm::Isres, "ISRES", "GN_ISRES", true, true, 1,
+     "improved stochastic ranking evolution strategy"},
+    {Algorithm::Esch, "ESCH", "GN_ESCH", true, true, 1, "an evolutionary algorithm (ESCH)"},
+    {Algorithm::Mlsl, "MLSL", "G_MLSL_LDS", true, true, 1,
+     "multi-level single-linkage: low-discrepancy starts, each run by local_algorithm"},
+}};
+
+// The rows are in the enum's order.
+static_assert([] {
+  for (std::size_t i = 0; i < kAlgorithmTable.size(); ++i) {
+    if (kAlgorithmTable[i].algorithm != static_cast<Algorithm>(i)) return false;
+  }
+  return true;
+}());
+
+// The table's row of `algorithm`.
+constexpr const AlgorithmInfo& info(Algorithm algorithm) {
+  return kAlgorithmTable[static_cast<std::size_t>(algorithm)];
+}
 
 std::string_view to_string(Algorithm algorithm);  // "BOBYQA", ..., "MLSL"
 std::optional<Algorithm> algorithm_from_name(std::string_view name);
