@@ -219,6 +219,26 @@ TEST(JsonScenario, AStoredResultFromAnOlderVersionKeepsDefaultsForWhatItLacks) {
                core::SpecError);
 }
 
+// The nine members, in HeuristicCoefficients' order; a bad one is reported in
+// that order too, whatever the document's.
+TEST(JsonSchedule, CoefficientsAreTheNineMembersInOrder) {
+  EXPECT_EQ(coefficients_to_json(core::HeuristicCoefficients{}).dump(),
+            R"({"a0":55.0,"a1":35.0,"a2":15.0,"k0":1.2,"k1":0.002,"c0":25.0,"c1":60.0,)"
+            R"("divisor":20.0,"t_last":96.0})");
+  const core::HeuristicCoefficients c =
+      coefficients_from_json(parse_json(R"({"t_last": 97, "divisor": 10, "a0": 50})"));
+  EXPECT_EQ(c.t_last, 97.0);
+  EXPECT_EQ(c.divisor, 10.0);
+  EXPECT_EQ(c.a0, 50.0);
+  EXPECT_EQ(c.k1, 0.002);
+  try {
+    coefficients_from_json(parse_json(R"({"t_last": "x", "a1": "y"})"));
+    ADD_FAILURE() << "no error";
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "a1");
+  }
+}
+
 TEST(JsonSchedule, RoundTripsEverySchedule) {
   for (const core::UpdateSchedule& schedule :
        {core::UpdateSchedule{core::NoUpdates{}}, core::UpdateSchedule{core::SingleUpdate{72.5}},

@@ -93,6 +93,26 @@ TEST(JsonStudy, BadSpecsNameTheirField) {
   EXPECT_EQ(error_field(R"({"training": {}, "coefficients": 3})"), "coefficients");
 }
 
+std::string error_message(const std::string& text) {
+  try {
+    study_document_from_json(parse_json(text));
+  } catch (const core::SpecError& e) {
+    return e.message();
+  }
+  return "<no error>";
+}
+
+// The choices an error lists are the tables' (study/coefficients.hpp,
+// study/optimizer_spec.hpp), in their order.
+TEST(JsonStudy, AnUnknownNameListsTheChoices) {
+  EXPECT_EQ(error_message(R"({"training": {}, "optimizer": {"algorithm": "SIMPLEX"}})"),
+            R"(must be one of "BOBYQA", "COBYLA", "SBPLX", "NEWUOA", "NELDERMEAD", "PRAXIS", )"
+            R"("DIRECT_L", "CRS2_LM", "ISRES", "ESCH", "MLSL" (got "SIMPLEX"))");
+  EXPECT_EQ(error_message(R"({"training": {}, "coefficients": {"zz": {}}})"),
+            R"(must be one of "a0", "a1", "a2", "k0", "k1", "c0", "c1", "divisor", "t_last" )"
+            R"((got "zz"))");
+}
+
 TEST(JsonStudy, ExamplesDecode) {
   for (const char* name : {"studies/default-study.json", "studies/tiny-study.json"}) {
     SCOPED_TRACE(name);

@@ -3,6 +3,7 @@
 #include <type_traits>
 
 #include "floatarm/server/codec/json_reader.hpp"
+#include "floatarm/study/coefficients.hpp"
 
 namespace floatarm::server::codec {
 
@@ -11,26 +12,25 @@ core::NegativeShift negative_shift_from_json(const Json& value, const std::strin
       value, path, {{"stretch", core::NegativeShift::Stretch}, {"shift_later", core::NegativeShift::ShiftLater}});
 }
 
+// Every coefficient by its name in the table, in the table's order (which is
+// the order of the members the documents write and of the errors they report).
 core::HeuristicCoefficients coefficients_from_json(const Json& value) {
   core::HeuristicCoefficients c;
   ObjectReader reader(value, "");
-  reader.read_number("a0", c.a0);
-  reader.read_number("a1", c.a1);
-  reader.read_number("a2", c.a2);
-  reader.read_number("k0", c.k0);
-  reader.read_number("k1", c.k1);
-  reader.read_number("c0", c.c0);
-  reader.read_number("c1", c.c1);
-  reader.read_number("divisor", c.divisor);
-  reader.read_number("t_last", c.t_last);
+  for (const study::CoefficientInfo& info : study::kCoefficientTable) {
+    reader.read_number(info.name, c.*info.member);
+  }
   reader.finish();
   core::validate(c, "");
   return c;
 }
 
 Json coefficients_to_json(const core::HeuristicCoefficients& c) {
-  return Json{{"a0", c.a0}, {"a1", c.a1}, {"a2", c.a2}, {"k0", c.k0},          {"k1", c.k1},
-              {"c0", c.c0}, {"c1", c.c1}, {"divisor", c.divisor}, {"t_last", c.t_last}};
+  Json out = Json::object();
+  for (const study::CoefficientInfo& info : study::kCoefficientTable) {
+    out[std::string(info.name)] = c.*info.member;
+  }
+  return out;
 }
 
 core::UpdateSchedule schedule_from_json(const Json& value) {

@@ -13,22 +13,22 @@
 namespace floatarm::server::codec {
 namespace {
 
-constexpr study::Algorithm kAlgorithms[] = {
-    study::Algorithm::Bobyqa,  study::Algorithm::Cobyla,     study::Algorithm::Sbplx,
-    study::Algorithm::Newuoa,  study::Algorithm::NelderMead, study::Algorithm::Praxis,
-    study::Algorithm::DirectL, study::Algorithm::Crs2Lm,     study::Algorithm::Isres,
-    study::Algorithm::Esch,    study::Algorithm::Mlsl};
+// "\"a0\", \"a1\", ...": the names of a table's rows, for an error listing the choices.
+template <class Table>
+std::string quoted_names(const Table& table) {
+  std::string listed;
+  for (const auto& row : table) {
+    listed += (listed.empty() ? "\"" : ", \"") + std::string(row.name) + "\"";
+  }
+  return listed;
+}
 
 study::Algorithm read_algorithm(const Json& value, const std::string& path) {
   const std::string name = read_string(value, path);
   if (const auto algorithm = study::algorithm_from_name(name)) return *algorithm;
-  std::string listed;
-  for (study::Algorithm a : kAlgorithms) {
-    listed += (listed.empty() ? "\"" : ", \"") + std::string(study::to_string(a)) + "\"";
-  }
-  throw core::SpecError(path, "must be one of " + listed + " (got \"" + name + "\")");
+  throw core::SpecError(
+      path, "must be one of " + quoted_names(study::kAlgorithmTable) + " (got \"" + name + "\")");
 }
-
 
 void read_stopping_members(ObjectReader& reader, study::StoppingCriteria& stopping) {
   reader.read_integer("maxeval", stopping.max_evaluations);
@@ -67,11 +67,8 @@ void read_coefficient_members(ObjectReader& reader, study::CoefficientSpec& spec
 
 study::Coefficient coefficient_named(const std::string& name, const std::string& path) {
   if (const auto c = study::coefficient_from_name(name)) return *c;
-  std::string listed;
-  for (study::Coefficient c : study::kAllCoefficients) {
-    listed += (listed.empty() ? "\"" : ", \"") + std::string(study::to_string(c)) + "\"";
-  }
-  throw core::SpecError(path, "must be one of " + listed + " (got \"" + name + "\")");
+  throw core::SpecError(
+      path, "must be one of " + quoted_names(study::kCoefficientTable) + " (got \"" + name + "\")");
 }
 
 void read_study_members(ObjectReader& reader, study::StudySpec& spec) {
