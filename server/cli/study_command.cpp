@@ -161,13 +161,38 @@ constexpr OptionSpec kOptions[] = {
     {"--report", "FILE", "write the refit report (markdown, docs/refit-report.md for the default study) to FILE"},
 };
 
-}  // namespace
+// The coefficients a study may fit and the algorithms it may run, from the
+// study tables (study/coefficients.hpp, study/optimizer_spec.hpp), so the help
+// lists exactly what the codec accepts.
+std::string tables_help() {
+  std::ostringstream out;
+  char line[256];
+  out << "coefficients (eqs 43-50): name, the paper's value, the default bounds of a fit:\n";
+  for (const study::CoefficientInfo& c : study::kCoefficientTable) {
+    // A dimensionless one ("–") shows no unit, which keeps the columns ASCII.
+    const std::string unit(c.unit == "–" ? std::string_view() : c.unit);
+    char bounds[64];
+    std::snprintf(bounds, sizeof bounds, "[%g, %g] %s", c.default_bounds.lower,
+                  c.default_bounds.upper, unit.c_str());
+    std::snprintf(line, sizeof line, "  %-9s %6g  %-20s %s (%s)\n", std::string(c.name).c_str(),
+                  study::paper_value(c.coefficient), bounds, std::string(c.meaning).c_str(),
+                  std::string(c.equation).c_str());
+    out << line;
+  }
+  out << "algorithms (NLopt; optimizer.algorithm, local_algorithm, polish):\n";
+  for (const study::AlgorithmInfo& a : study::kAlgorithmTable) {
+    const std::string kind = std::string(a.global ? "global" : "local") +
+                             (a.stochastic ? ", stochastic" : "") +
+                             (a.min_dimension > 1 ? ", 2+ coefficients" : "");
+    std::snprintf(line, sizeof line, "  %-11s %-23s %s\n", std::string(a.name).c_str(),
+                  kind.c_str(), std::string(a.description).c_str());
+    out << line;
+  }
+  return out.str();
+}
 
-const Command& study_command() {
-  static const Command command{
-      "study",
-      "fit the heuristic's coefficients with NLopt over a training sweep and validate them",
-      "study [--output-json FILE] [--output-csv FILE] [--report FILE] <study.json>",
+const std::string& description() {
+  static const std::string text =
       "Reads a study (docs/sweep-format.md: training and validation sweeps, the coefficients\n"
       "to fit, the objective and the NLopt optimizer), runs the optimisation with progress\n"
       "on stderr (evaluations done of maxeval, each new best), then evaluates the paper's and\n"
@@ -176,8 +201,20 @@ const Command& study_command() {
       "--report the refit report: paper against fitted on both grids, per mass ratio, the\n"
       "formulas of Figs. 14-16 and a reading (run from the repository root, so it can name\n"
       "the commit). The default study's: floatarm study --report docs/refit-report.md\n"
-      "examples/studies/default-study.json\n"
-      "Exit code 0 when some evaluation succeeded, 1 when none did, 2 for bad input.",
+      "examples/studies/default-study.json\n\n" +
+      tables_help() +
+      "\nExit code 0 when some evaluation succeeded, 1 when none did, 2 for bad input.";
+  return text;
+}
+
+}  // namespace
+
+const Command& study_command() {
+  static const Command command{
+      "study",
+      "fit the heuristic's coefficients with NLopt over a training sweep and validate them",
+      "study [--output-json FILE] [--output-csv FILE] [--report FILE] <study.json>",
+      description(),
       kOptions,
       1,
       run};

@@ -99,6 +99,24 @@ TEST_F(Cli, HelpAndVersion) {
   }
 }
 
+// The study's help lists the coefficients and algorithms of the study tables.
+TEST_F(Cli, StudyHelpListsTheCoefficientsAndAlgorithms) {
+  const CliRun help = run({"study", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* row : {"  a0            55  [20, 65] %", "  k1         0.002  [-0.002, 0.002] 1/%",
+                          "  t_last        96  [80, 100] %", "  divisor       20  [5, 60] "}) {
+    EXPECT_NE(help.out.find(row), std::string::npos) << row << "\n" << help.out;
+  }
+  for (const char* row : {"  BOBYQA      local, 2+ coefficients", "  COBYLA      local ",
+                          "  DIRECT_L    global ", "  MLSL        global, stochastic"}) {
+    EXPECT_NE(help.out.find(row), std::string::npos) << row << "\n" << help.out;
+  }
+  for (const char* name : {"a1", "a2", "k0", "c0", "c1", "SBPLX", "NEWUOA", "NELDERMEAD", "PRAXIS",
+                           "CRS2_LM", "ISRES", "ESCH"}) {
+    EXPECT_NE(help.out.find(std::string("\n  ") + name + " "), std::string::npos) << name;
+  }
+}
+
 TEST_F(Cli, UsageErrorsExitTwoWithUsageOnStderr) {
   for (const CliRun& r :
        {run({}), run({"frobnicate"}), run({"--bogus"}), run({"dynamics", "--bogus", "x.json"}),
