@@ -1,7 +1,9 @@
 // server/http/openapi.json, the contract of `floatarm serve`: valid JSON, every
 // $ref resolves, every route of server/http/src/api_server.cpp is described
 // with the statuses it can give, and the text survives being compiled in as a
-// raw string (server/CMakeLists.txt).
+// raw string (server/CMakeLists.txt). The checks run on the document as served
+// (codec::openapi_document: the contract with the study tables' lists filled
+// in), and those lists are the tables'.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "floatarm/server/codec/openapi_document.hpp"
+#include "floatarm/study/coefficients.hpp"
+#include "floatarm/study/optimizer_spec.hpp"
+
 namespace floatarm::server {
 namespace {
 
@@ -27,8 +33,9 @@ std::string document_text() {
   return text.str();
 }
 
+// As `floatarm serve` serves it.
 const Json& document() {
-  static const Json doc = Json::parse(document_text());
+  static const Json doc = Json::parse(codec::openapi_document(document_text()));
   return doc;
 }
 
@@ -243,6 +250,76 @@ TEST(OpenApi, HasTheResourceSchemas) {
   }
   EXPECT_EQ(schemas["StudyDocument"]["required"], Json::array({"training"}));
   EXPECT_EQ(schemas["HeuristicsRequest"]["required"], Json::array({"points"}));
+}
+
+// The lists of the study tables are not written in the contract (which marks
+// where they go), and the served document has exactly the tables'.
+TEST(OpenApi, TheContractMarksTheTablesListsInsteadOfCopyingThem) {
+  const Json contract = Json::parse(document_text());
+  const Json& schemas = contract["components"]["schemas"];
+  EXPECT_FALSE(schemas["CoefficientName"].contains("enum"));
+  EXPECT_EQ(schemas["CoefficientName"]["x-floatarm-enum"], "coefficients");
+  EXPECT_FALSE(schemas["Algorithm"].contains("enum"));
+  EXPECT_EQ(schemas["Algorithm"]["x-floatarm-enum"], "algorithms");
+  EXPECT_FALSE(schemas["OptimizerSpec"]["properties"]["polish"].contains("enum"));
+  EXPECT_FALSE(schemas["HeuristicCoefficients"].contains("properties"));
+  EXPECT_FALSE(schemas["CoefficientSpecs"]["oneOf"][0].contains("properties"));
+  for (const char* name : {"\"a0\"", "\"t_last\"", "\"BOBYQA\"", "\"MLSL\""}) {
+    EXPECT_EQ(document_text().find(name), std::string::npos) << name;
+  }
+  walk(document(), "", [](const Json& value, const std::string& at) {
+    if (!value.is_object()) return;
+    for (const auto& [key, member] : value.items()) {
+      EXPECT_FALSE(key.starts_with("x-floatarm")) << at << "/" << key;
+    }
+  });
+}
+
+TEST(OpenApi, TheServedListsAreTheStudyTables) {
+  Json coefficients = Json::array(), algorithms = Json::array();
+  for (const study::CoefficientInfo& c : study::kCoefficientTable) coefficients.push_back(c.name);
+  for (const study::AlgorithmInfo& a : study::kAlgorithmTable) algorithms.push_back(a.name);
+  ASSERT_EQ(coefficients.size(), 9u);
+  ASSERT_EQ(algorithms.size(), 11u);
+  const Json& schemas = document()["components"]["schemas"];
+  EXPECT_EQ(schemas["CoefficientName"]["enum"], coefficients);
+  EXPECT_EQ(schemas["Algorithm"]["enum"], algorithms);
+  Json polish = algorithms;
+  polish.push_back(nullptr);
+  EXPECT_EQ(schemas["OptimizerSpec"]["properties"]["polish"]["enum"], polish);
+  EXPECT_EQ(schemas["OptimizerSpec"]["properties"]["polish"]["nullable"], true);
+
+  // The members in the table's order: the order the codec writes them.
+  const nlohmann::ordered_json served =
+      nlohmann::ordered_json::parse(codec::openapi_document(document_text()));
+  const auto& values = served["components"]["schemas"]["HeuristicCoefficients"]["properties"];
+  const auto& bounds = served["components"]["schemas"]["CoefficientSpecs"]["oneOf"][0]["properties"];
+  ASSERT_EQ(values.size(), study::kCoefficientTable.size());
+  ASSERT_EQ(bounds.size(), study::kCoefficientTable.size());
+  auto value = values.begin();
+  auto bound = bounds.begin();
+  for (const study::CoefficientInfo& c : study::kCoefficientTable) {
+    EXPECT_EQ(value.key(), c.name);
+    EXPECT_EQ((*value)["type"], "number");
+    EXPECT_EQ((*value)["default"], study::paper_value(c.coefficient)) << c.name;
+    EXPECT_TRUE((*value)["description"].get<std::string>().starts_with(c.meaning)) << c.name;
+    EXPECT_EQ(bound.key(), c.name);
+    EXPECT_EQ(*bound, nlohmann::ordered_json({{"$ref", "#/components/schemas/CoefficientBounds"}}));
+    ++value;
+    ++bound;
+  }
+  EXPECT_EQ(values["a0"]["default"], 55);
+  EXPECT_EQ(values["t_last"]["description"], "time of the last update (eqs 49–50), %");
+}
+
+TEST(OpenApi, AnUnknownMarkerIsRefused) {
+  EXPECT_THROW(codec::openapi_document(R"({"x-floatarm-enum": "colours"})"), std::invalid_argument);
+  EXPECT_THROW(codec::openapi_document(R"({"x-floatarm-properties": "coefficients"})"),
+               std::invalid_argument);
+  EXPECT_THROW(codec::openapi_document("{"), std::invalid_argument);
+  EXPECT_EQ(Json::parse(codec::openapi_document(R"({"a": {"x-floatarm-enum": "algorithms"}})")),
+            Json::parse(R"({"a": {"enum": ["BOBYQA", "COBYLA", "SBPLX", "NEWUOA", "NELDERMEAD",
+                           "PRAXIS", "DIRECT_L", "CRS2_LM", "ISRES", "ESCH", "MLSL"]}})"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "floatarm/server/codec/api_documents.hpp"
 #include "floatarm/server/codec/heuristics_documents.hpp"
+#include "floatarm/server/codec/openapi_document.hpp"
 #include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/server/http/error_response.hpp"
 #include "floatarm/server/http/query.hpp"
@@ -75,6 +76,8 @@ struct ApiServer::Impl {
   HttpOptions options;
   httplib::Server server;
   int listen_socket = -1;
+  // The contract with the study tables' lists filled in (openapi_document.hpp).
+  const std::string openapi = codec::openapi_document(kOpenApiText);
 
   Impl(service::Service& s, HttpOptions o) : service(s), options(std::move(o)) {}
 
@@ -142,8 +145,8 @@ void ApiServer::Impl::configure() {
   server.Get("/api/v1/health", guarded([this](const httplib::Request&, httplib::Response& response) {
                reply(response, 200, codec::health_document(service.health()));
              }));
-  server.Get("/api/v1/openapi.json", [](const httplib::Request&, httplib::Response& response) {
-    response.set_content(kOpenApiText, kJson);
+  server.Get("/api/v1/openapi.json", [this](const httplib::Request&, httplib::Response& response) {
+    response.set_content(openapi, kJson);
   });
   server.Post("/api/v1/heuristics", guarded([this](const httplib::Request& request, httplib::Response& response) {
                 reply(response, 200, codec::encode_heuristics(service.heuristics(request.body)));
