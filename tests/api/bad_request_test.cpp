@@ -310,7 +310,7 @@ TEST_F(BadRequests, HealthAndOpenApi) {
         "/api/v1/jobs/{id}/cancel", "/api/v1/sweeps", "/api/v1/sweeps/{id}",
         "/api/v1/sweeps/{id}/results", "/api/v1/sweeps/{id}/cancel", "/api/v1/studies",
         "/api/v1/studies/{id}", "/api/v1/studies/{id}/evaluations", "/api/v1/studies/{id}/cancel",
-        "/api/v1/heuristics"}) {
+        "/api/v1/heuristics", "/api/v1/coefficients"}) {
     EXPECT_TRUE(doc["paths"].contains(path)) << "OpenAPI lacks " << path;
   }
   // No CORS headers unless --cors-origin.

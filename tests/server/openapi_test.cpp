@@ -51,6 +51,7 @@ const std::vector<Route>& routes() {
       {"/api/v1/health", "get", {"200", "500"}},
       {"/api/v1/openapi.json", "get", {"200"}},
       {"/api/v1/heuristics", "post", {"200", "400", "413", "422", "500"}},
+      {"/api/v1/coefficients", "get", {"200", "500"}},
       {"/api/v1/jobs", "post", {"202", "400", "401", "413", "422", "429", "500"}},
       {"/api/v1/jobs", "get", {"200", "400", "422", "500"}},
       {"/api/v1/jobs/{id}", "get", {"200", "404", "500"}},
@@ -238,7 +239,7 @@ TEST(OpenApi, HasTheResourceSchemas) {
   for (const char* name : {"Error", "Job", "JobSummary", "Sweep", "SweepSummary", "Point", "Study", "StudySummary",
                            "Evaluation", "Trajectory", "Health", "JobPage", "SweepPage", "PointPage", "StudyPage",
                            "EvaluationPage", "Scenario", "SweepDocument", "StudyDocument", "HeuristicsRequest",
-                           "HeuristicsResponse"}) {
+                           "HeuristicsResponse", "CoefficientTables"}) {
     EXPECT_TRUE(schemas.contains(name)) << name;
   }
   for (const char* page : {"JobPage", "SweepPage", "PointPage", "StudyPage"}) {

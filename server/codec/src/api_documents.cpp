@@ -208,6 +208,33 @@ std::string health_document(const Health& health) {
       .dump();
 }
 
+std::string coefficients_document(const CoefficientTables& tables) {
+  Json coefficients = Json::array();
+  for (const study::CoefficientInfo& c : tables.coefficients) {
+    coefficients.push_back({{"name", c.name},
+                            {"symbol", c.symbol},
+                            {"paper", study::paper_value(c.coefficient)},
+                            {"lower", c.default_bounds.lower},
+                            {"upper", c.default_bounds.upper},
+                            {"unit", c.unit},
+                            {"equation", c.equation},
+                            {"meaning", c.meaning}});
+  }
+  Json algorithms = Json::array();
+  for (const study::AlgorithmInfo& a : tables.algorithms) {
+    algorithms.push_back({{"name", a.name},
+                          {"nlopt", a.nlopt},
+                          {"kind", a.global ? "global" : "local"},
+                          {"stochastic", a.stochastic},
+                          {"min_dimension", a.min_dimension},
+                          {"description", a.description}});
+  }
+  return Json({{"coefficients", std::move(coefficients)},
+               {"algorithms", std::move(algorithms)},
+               {"default_algorithm", study::to_string(tables.default_algorithm)}})
+      .dump();
+}
+
 std::string job_document(const store::JobRow& row, bool detail) {
   return job_json(row, detail).dump();
 }

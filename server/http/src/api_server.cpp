@@ -148,6 +148,9 @@ void ApiServer::Impl::configure() {
   server.Get("/api/v1/openapi.json", [this](const httplib::Request&, httplib::Response& response) {
     response.set_content(openapi, kJson);
   });
+  server.Get("/api/v1/coefficients", guarded([this](const httplib::Request&, httplib::Response& response) {
+               reply(response, 200, codec::coefficients_document(service.coefficient_tables()));
+             }));
   server.Post("/api/v1/heuristics", guarded([this](const httplib::Request& request, httplib::Response& response) {
                 reply(response, 200, codec::encode_heuristics(service.heuristics(request.body)));
               }));

@@ -16,6 +16,12 @@ std::string error_document(const std::string& message, const std::string& field)
 std::string submitted_document(const Submitted& submitted);
 std::string health_document(const Health& health);
 
+// {"coefficients": [{"name", "symbol", "paper", "lower", "upper", "unit",
+// "equation", "meaning"}], "algorithms": [{"name", "nlopt", "kind": "local" |
+// "global", "stochastic", "min_dimension", "description"}], "default_algorithm"},
+// in the tables' order.
+std::string coefficients_document(const CoefficientTables& tables);
+
 // `detail`: with the scenario and the full result (GET /jobs/{id}).
 std::string job_document(const store::JobRow& row, bool detail);
 std::string jobs_document(const store::PageOf<store::JobRow>& jobs, const store::Page& page);

@@ -5,11 +5,14 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "floatarm/server/store/rows.hpp"
 #include "floatarm/study/aggregates.hpp"
+#include "floatarm/study/coefficients.hpp"
+#include "floatarm/study/optimizer_spec.hpp"
 #include "floatarm/study/sweep_grid.hpp"
 
 namespace floatarm::server::codec {
@@ -26,6 +29,15 @@ struct Health {
   std::string version;
   unsigned workers = 0;
   std::uint64_t queued = 0, running = 0, queue_limit = 0;
+};
+
+// The heuristic's coefficients a study may fit and the NLopt algorithms it may
+// run: the study tables (GET /coefficients), and the algorithm a study runs
+// when it names none.
+struct CoefficientTables {
+  std::span<const study::CoefficientInfo> coefficients;
+  std::span<const study::AlgorithmInfo> algorithms;
+  study::Algorithm default_algorithm = study::OptimizerSpec{}.algorithm;
 };
 
 // One sweep with its aggregates over the points finished so far.

@@ -55,6 +55,8 @@ class Service {
   store::StudyRow cancel_study(std::int64_t id);
 
   codec::HeuristicsAnswer heuristics(std::string_view body) const;
+  // What a study may fit and run (the study tables).
+  codec::CoefficientTables coefficient_tables() const;
 
   const ServiceLimits& limits() const { return limits_; }
 
