@@ -239,6 +239,61 @@ describe('dashboard', () => {
     });
   });
 
+  test('the schedule and study forms are built from the server\'s coefficient tables', async () => {
+    const tables = await api('GET', '/coefficients');
+    assert.equal(tables.status, 200);
+    const { coefficients, algorithms } = tables.body;
+    assert.equal(coefficients.length, 9);
+    await withPage('coefficient-tables', '#/studies', [], async (page) => {
+      const rows = page.locator('form.study-form table.coeff-form tbody tr');
+      await rows.first().waitFor();
+      assert.deepEqual(await rows.evaluateAll((rs) => rs.map((r) => r.dataset.name)), coefficients.map((c) => c.name));
+      for (const c of coefficients) {
+        const row = page.locator(`form.study-form table.coeff-form tr[data-name="${c.name}"]`);
+        assert.equal(await row.locator('td:nth-child(2)').textContent(), c.symbol);
+        assert.equal(Number(await row.locator('td:nth-child(3)').textContent()), c.paper, c.name);
+        assert.equal(Number(await page.inputValue(`input[name="${c.name}.lower"]`)), c.lower, c.name);
+        assert.equal(Number(await page.inputValue(`input[name="${c.name}.upper"]`)), c.upper, c.name);
+        assert.equal(Number(await page.inputValue(`input[name="${c.name}.start"]`)), c.paper, c.name);
+      }
+      const options = await page.locator('select[name="optimizer.algorithm"] option').evaluateAll((os) => os.map((o) => o.value));
+      assert.deepEqual(options, algorithms.map((a) => a.name));
+      assert.equal(await page.inputValue('select[name="optimizer.algorithm"]'), tables.body.default_algorithm);
+
+      // Another table from the server gives another form: the page has no copy.
+      await page.route('**/api/v1/coefficients', async (route) => {
+        const res = await route.fetch();
+        const body = await res.json();
+        body.coefficients = body.coefficients.slice(0, 8);
+        body.coefficients[0].paper = 56;
+        body.coefficients[0].lower = 21;
+        body.algorithms = body.algorithms.slice(0, 3);
+        body.default_algorithm = body.algorithms[2].name;
+        await route.fulfill({ response: res, json: body });
+      });
+      await page.reload();
+      await rows.first().waitFor();
+      assert.equal(await rows.count(), 8);
+      assert.equal(await page.inputValue('input[name="a0.start"]'), '56');
+      assert.equal(await page.inputValue('input[name="a0.lower"]'), '21');
+      assert.equal(await page.locator('select[name="optimizer.algorithm"] option').count(), 3);
+      assert.equal(await page.inputValue('select[name="optimizer.algorithm"]'), algorithms[2].name);
+      await page.goto(`${baseUrl}/#/run`);
+      await page.locator('input[name="schedule.coefficients.a0"]').waitFor();
+      assert.equal(await page.inputValue('input[name="schedule.coefficients.a0"]'), '56');
+      assert.equal(await page.locator(`input[name="schedule.coefficients.${coefficients[8].name}"]`).count(), 0);
+      await page.unroute('**/api/v1/coefficients');
+    });
+    // The scenario form's schedule editor: the paper's values, labelled by the paper's symbols.
+    await withPage('schedule-coefficients', '#/run', [], async (page) => {
+      for (const c of coefficients) {
+        assert.equal(Number(await page.inputValue(`input[name="schedule.coefficients.${c.name}"]`)), c.paper, c.name);
+      }
+      const labels = await page.locator('.sched-params.coeffs label.field .label').allTextContents();
+      assert.deepEqual(labels.slice(0, coefficients.length), coefficients.map((c) => c.symbol));
+    });
+  });
+
   test('a tiny sweep is drawn as a heatmap per mass ratio', async () => {
     await withPage('sweep', '#/sweeps', [], async (page) => {
       await page.fill('input[name=mass_ratios]', '3, 25');

@@ -1,6 +1,8 @@
 // The dashboard: four views on the server's HTTP API, chosen by the URL hash
 // (#/run[/job], #/sweeps[/id], #/studies[/id], #/queue).
 import { get, token, setToken } from './api.js';
+import { coefficientTables } from './coefficients.js';
+import { h } from './dom.js';
 import { createRunView } from './run.js';
 import { createSweepsView } from './sweeps.js';
 import { createStudiesView } from './studies.js';
@@ -14,12 +16,14 @@ const factories = {
 };
 const views = {};
 let active = null;
+let tables = null; // the server's coefficient tables, which the forms are built from
 
 function route() {
+  if (!tables) return; // start() routes once they are in
   const parts = location.hash.replace(/^#\/?/, '').split('/').filter(Boolean);
   const name = factories[parts[0]] ? parts[0] : 'run';
   const params = parts.slice(1);
-  if (!views[name]) views[name] = factories[name](document.getElementById(`view-${name}`));
+  if (!views[name]) views[name] = factories[name](document.getElementById(`view-${name}`), tables);
   if (active && active !== name) views[active].leave();
   for (const n of Object.keys(factories)) document.getElementById(`view-${n}`).hidden = n !== name;
   for (const a of document.querySelectorAll('nav.tabs a')) {
@@ -56,7 +60,26 @@ async function healthBadge() {
   setTimeout(healthBadge, 5000);
 }
 
+// The views are built once the coefficient tables are read; until then (the
+// server unreachable) a note says so and the read is tried again.
+async function start() {
+  try {
+    tables = await coefficientTables();
+  } catch (e) {
+    let note = document.getElementById('start-error');
+    if (!note) {
+      note = h('div', { class: 'card form-error', id: 'start-error', role: 'alert' });
+      document.querySelector('main').prepend(note);
+    }
+    note.textContent = `The server's coefficient tables could not be read (${e.message}); trying again…`;
+    setTimeout(start, 2000);
+    return;
+  }
+  document.getElementById('start-error')?.remove();
+  route();
+}
+
 tokenBox();
 window.addEventListener('hashchange', route);
-route();
+start();
 healthBadge();

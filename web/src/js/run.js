@@ -10,7 +10,7 @@ import { Replay } from './replay.js';
 
 const DEG = 180 / Math.PI;
 
-function buildForm(onSubmit) {
+function buildForm(tables, onSubmit) {
   const i = {
     massRatio: numberInput('mass_ratio', 3, 'model.paper.mass_ratio model'),
     targetX: numberInput('target_x_cm', 0, 'target_m[0] target_m'),
@@ -30,7 +30,7 @@ function buildForm(onSubmit) {
     zeta: numberInput('controller.zeta', 1, 'controller.zeta'),
     sample: numberInput('record.sample_period_s', 0.1, 'record.sample_period_s record'),
   };
-  const schedule = scheduleEditor('schedule');
+  const schedule = scheduleEditor(tables, 'schedule');
   const servoParams = h('div', { class: 'row' },
     field('max servos', i.maxServos, 'count'),
     field('servo time', i.servoTime, 's'),
@@ -156,12 +156,13 @@ function jointColumns(columns) {
   return [...joints.values()].sort((a, b) => a.i - b.i);
 }
 
-export function createRunView(root) {
+// tables: coefficientTables(), for the schedule editor.
+export function createRunView(root, tables) {
   let current = null; // {jobId, poll, replay, plots}
   const result = h('div', { class: 'run-result' });
   const status = h('div', { class: 'card status', id: 'run-status' }, h('p', { class: 'muted' },
     'Set the scenario (the paper\'s defaults are filled in) and run it. The replay and the plots appear when the job has succeeded.'));
-  const { form, set } = buildForm(submit);
+  const { form, set } = buildForm(tables, submit);
   root.append(h('div', { class: 'run-layout' }, h('div', { class: 'run-side' }, form), h('div', { class: 'run-main' }, status, result)));
 
   function teardown() {

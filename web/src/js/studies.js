@@ -7,10 +7,12 @@ import {
   h, put, documentBox, fmt, fmtTime, field, numberInput, select, num, parseList, clearErrors, showError, stateBadge,
   FINISHED, poller,
 } from './dom.js';
-import { PAPER_COEFFICIENTS, COEFFICIENT_NAMES, DEFAULT_BOUNDS } from './schedule.js';
+import { coefficientNamed, meaningOf, symbolOf } from './coefficients.js';
 import { plot, destroy, PALETTE } from './plots.js';
 
-const ALGORITHMS = ['BOBYQA', 'COBYLA', 'SBPLX', 'NEWUOA', 'NELDERMEAD', 'PRAXIS', 'DIRECT_L', 'CRS2_LM', 'ISRES', 'ESCH', 'MLSL'];
+// The form's preset, the project's default study (examples/studies/default-study.json):
+// which coefficients are ticked. Their names, paper values, bounds and the
+// algorithms come from the server (coefficients.js).
 const DEFAULT_FIT = new Set(['a0', 'a1', 'k0', 'c0']);
 
 // The objective of an evaluation or best record: a number, or {value, components}.
@@ -42,7 +44,8 @@ function gridFields(prefix, label, defaults) {
   };
 }
 
-function buildForm(onSubmit) {
+// tables: coefficientTables().
+function buildForm(tables, onSubmit) {
   const training = gridFields('training', 'training', { mr: '3, 5, 10, 25, 50, 100', xs: '-2, -1, 0, 1, 2', ys: '-2, -1, 0, 1, 2' });
   const validation = gridFields('validation', 'validation', { mr: '4, 15, 75', xs: '-1.5, -0.5, 0.5, 1.5', ys: '-1.5, -0.5, 0.5, 1.5' });
   const useValidation = h('input', { type: 'checkbox', name: 'use_validation', checked: true });
@@ -52,16 +55,16 @@ function buildForm(onSubmit) {
   const rows = {};
   const coeffTable = h('table', { class: 'data coeff-form', 'data-field': 'coefficients' },
     h('thead', {}, h('tr', {}, ...['fit', 'coefficient', 'paper', 'lower', 'upper', 'start'].map((x) => h('th', {}, x)))),
-    h('tbody', {}, ...COEFFICIENT_NAMES.map((c) => {
+    h('tbody', {}, ...tables.coefficients.map((c) => {
       const r = {
-        fit: h('input', { type: 'checkbox', name: `fit.${c}`, checked: DEFAULT_FIT.has(c) }),
-        lower: numberInput(`${c}.lower`, DEFAULT_BOUNDS[c][0], '', { size: 6 }),
-        upper: numberInput(`${c}.upper`, DEFAULT_BOUNDS[c][1], '', { size: 6 }),
-        start: numberInput(`${c}.start`, PAPER_COEFFICIENTS[c], '', { size: 6 }),
+        fit: h('input', { type: 'checkbox', name: `fit.${c.name}`, checked: DEFAULT_FIT.has(c.name) }),
+        lower: numberInput(`${c.name}.lower`, c.lower, '', { size: 6 }),
+        upper: numberInput(`${c.name}.upper`, c.upper, '', { size: 6 }),
+        start: numberInput(`${c.name}.start`, c.paper, '', { size: 6 }),
       };
-      rows[c] = r;
-      return h('tr', {},
-        h('td', {}, r.fit), h('td', {}, c === 't_last' ? 'T_last' : c), h('td', { class: 'num' }, PAPER_COEFFICIENTS[c]),
+      rows[c.name] = r;
+      return h('tr', { 'data-name': c.name },
+        h('td', {}, r.fit), h('td', { title: meaningOf(c) }, c.symbol), h('td', { class: 'num' }, c.paper),
         h('td', { class: 'field' }, r.lower), h('td', { class: 'field' }, r.upper), h('td', { class: 'field' }, r.start));
     })));
 
@@ -70,7 +73,11 @@ function buildForm(onSubmit) {
   const wU = numberInput('objective.num_updates_weight_m', 0, 'objective.num_updates_weight_m');
   const wE = numberInput('objective.energy_weight_m_per_J', 0, 'objective.energy_weight_m_per_J');
   const wS = numberInput('objective.servos_weight_m', 0, 'objective.servos_weight_m');
-  const algo = select('optimizer.algorithm', ALGORITHMS.map((a) => [a, a]), 'BOBYQA', 'optimizer.algorithm optimizer');
+  const algo = select('optimizer.algorithm', tables.algorithms.map((a) => [a.name, a.name]), tables.default_algorithm,
+    'optimizer.algorithm optimizer');
+  for (const [k, a] of tables.algorithms.entries()) {
+    algo.options[k].title = `${a.kind}${a.stochastic ? ', stochastic' : ''}: ${a.description}`;
+  }
   const maxeval = numberInput('optimizer.maxeval', 200, 'optimizer.maxeval');
   const maxtime = numberInput('optimizer.maxtime_s', 0, 'optimizer.maxtime_s');
   const xtol = numberInput('optimizer.xtol_rel', 1e-4, 'optimizer.xtol_rel');
@@ -112,7 +119,7 @@ function buildForm(onSubmit) {
     }
     const base = { movement_time_s: num(movementTime), servoing: { max_servos: num(maxServos) } };
     const coefficients = [];
-    for (const c of COEFFICIENT_NAMES) {
+    for (const { name: c } of tables.coefficients) {
       const r = rows[c];
       for (const k of ['lower', 'upper', 'start']) r[k].dataset.field = '';
       if (!r.fit.checked) continue;
@@ -188,10 +195,11 @@ function fig16AgainstK(sets) {
   return { series, data, points: xs.length };
 }
 
-export function createStudiesView(root) {
+// tables: coefficientTables(), for the form and the coefficient labels.
+export function createStudiesView(root, tables) {
   const listBox = h('div', { class: 'card' }, h('h2', {}, 'Studies'));
   const detail = h('div', { class: 'study-detail' });
-  const form = buildForm(async (f, spec, pasted = false) => {
+  const form = buildForm(tables, async (f, spec, pasted = false) => {
     try {
       const r = await post('/studies', spec);
       location.hash = `#/studies/${r.id}`;
@@ -358,11 +366,11 @@ export function createStudiesView(root) {
     put(c.coeffBox, h('table', { class: 'data coeff-table', id: 'coefficient-table' },
       h('thead', {}, h('tr', {}, ...['coefficient', 'paper', 'start', 'lower', 'upper', label, 'change'].map((x) => h('th', {}, x)))),
       h('tbody', {}, ...co.names.map((n, k) => {
-        const p = co.paper ? co.paper[k] : PAPER_COEFFICIENTS[n];
+        const p = co.paper ? co.paper[k] : coefficientNamed(tables, n)?.paper;
         const f = fit ? fit[k] : null;
         const change = f === null || f === undefined || !p ? '–' : `${f >= p ? '+' : ''}${fmt(100 * (f - p) / Math.abs(p), 3)} %`;
         return h('tr', { 'data-name': n },
-          h('td', {}, n === 't_last' ? 'T_last' : n),
+          h('td', {}, symbolOf(tables, n)),
           h('td', { class: 'num' }, fmt(p, 5)),
           h('td', { class: 'num' }, fmt(co.start && co.start[k], 5)),
           h('td', { class: 'num' }, fmt(co.lower && co.lower[k], 5)),
