@@ -10,6 +10,7 @@ file(GLOB FLOATARM_STUDY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stu
 add_executable(floatarm_study_tests ${FLOATARM_STUDY_TESTS})
 target_link_libraries(floatarm_study_tests PRIVATE floatarm_study GTest::gtest_main)
 target_include_directories(floatarm_study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(floatarm_study_tests PRIVATE FLOATARM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 gtest_discover_tests(floatarm_study_tests DISCOVERY_TIMEOUT 60)
 
 # The codec and the CLI; the CLI tests run the built `floatarm` as a subprocess.
