@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -50,6 +52,21 @@ TEST(Coefficients, TheTableHasThePapersValuesAndTheDocumentedBounds) {
   }
   EXPECT_EQ(info(Coefficient::TLast).symbol, "T_last");
   EXPECT_EQ(info(Coefficient::K1).unit, "1/%");
+}
+
+// core's validate() (below study, so not reading the table) names each
+// coefficient as the table does.
+TEST(Coefficients, CoreNamesANonFiniteCoefficientAsTheTableDoes) {
+  for (const CoefficientInfo& c : kCoefficientTable) {
+    core::HeuristicCoefficients h;
+    set(h, c.coefficient, std::nan(""));
+    try {
+      core::validate(h, "schedule.coefficients");
+      ADD_FAILURE() << c.name << ": no error";
+    } catch (const core::SpecError& e) {
+      EXPECT_EQ(e.field(), "schedule.coefficients." + std::string(c.name));
+    }
+  }
 }
 
 TEST(Coefficients, EveryCornerOfTheDefaultBoxIsAValidHeuristic) {
