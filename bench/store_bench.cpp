@@ -5,7 +5,9 @@
 //   100 000 stored points, by filter; target < 20 ms per query;
 // - queued_units() (the queue limit, counted on every submission); target < 1 ms;
 // - insert_job from 1, 8 and 32 threads (group commit);
-// - insert_sweep of 100 000 points (every point a row before the 202).
+// - insert_sweep of 100 000 points (every point a row before the 202);
+// - reading and decoding the stored results of 60 000 finished points (what
+//   a sweep's aggregates read).
 // Files live in a fresh folder under the system temporary directory, removed
 // at exit. Wall-clock time (the work is SQLite's I/O as much as CPU).
 
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/server/store/sqlite_store.hpp"
 
 namespace floatarm::bench {
@@ -185,6 +188,33 @@ QuerySweep& query_sweep() {
   }();
   return instance;
 }
+
+// ---------------------------------------------------------------- aggregates' input
+// What a sweep's aggregates read (service/src/aggregates_cache.cpp): every
+// finished point of the sweep above (60 000, a tenth failed), each succeeded
+// one's stored result decoded back into a core::ScenarioResult by the codec.
+void BM_DecodeFinishedPoints(benchmark::State& state) {
+  QuerySweep& q = query_sweep();
+  std::uint64_t points = 0;
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    points = 0;
+    q.store->visit_finished_points(q.sweep, [&](const server::store::PointRow& row) {
+      ++points;
+      if (row.state == State::Succeeded) {
+        checksum += server::codec::decode_scenario_result(row.result_json).energy_J;
+      }
+    });
+  }
+  benchmark::DoNotOptimize(checksum);
+  state.counters["points"] = static_cast<double>(points);
+  const double elapsed_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  state.counters["us_per_point"] =
+      elapsed_us / (static_cast<double>(points) * static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_DecodeFinishedPoints)->Iterations(3)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 PointFilter filter(std::optional<State> state, std::optional<double> mass_ratio,
                    std::optional<double> target_x_m, std::optional<double> target_y_m,

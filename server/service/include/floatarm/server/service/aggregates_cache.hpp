@@ -2,9 +2,10 @@
 // A sweep's aggregates (study::aggregate over the stored points) for
 // GET /sweeps/{id}, computed once for good when the sweep has ended and, while
 // it runs, again only when the last computation is older than a second and
-// than ten times its own duration: decoding the stored results of a
-// 100 000-point sweep takes about a second, so a dashboard polling it keeps
-// one core at most a tenth busy instead of all of it. Thread-safe.
+// than ten times its own duration: reading and decoding the stored results
+// of a 100 000-point sweep takes about 2 s (18 µs a point, BM_DecodeFinishedPoints
+// in bench/store_bench.cpp), so a dashboard polling it keeps one core at most
+// a tenth busy instead of all of it. Thread-safe.
 
 #include <chrono>
 #include <cstdint>
