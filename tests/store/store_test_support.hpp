@@ -4,40 +4,20 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
-#include <atomic>
-#include <chrono>
 #include <cstdint>
-#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "floatarm/server/store/sqlite_store.hpp"
+#include "temp_folder.hpp"
 
 namespace floatarm::server::store::testing {
 
-class TempFolder {
+// A unique temporary folder removed afterwards (tests/support/temp_folder.hpp).
+class TempFolder : public floatarm::testing::TempFolder {
  public:
-  TempFolder() {
-    static std::atomic<int> counter{0};
-    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
-    path_ =
-        std::filesystem::temp_directory_path() / ("floatarm-store-test-" + std::to_string(stamp) +
-                                                  "-" + std::to_string(counter.fetch_add(1)));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempFolder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-
-  const std::filesystem::path& path() const { return path_; }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
+  TempFolder() : floatarm::testing::TempFolder("floatarm-store-test") {}
 };
 
 // One integer from a query on its own connection (independent of the Store's code).
