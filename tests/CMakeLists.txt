@@ -47,8 +47,10 @@ gtest_discover_tests(floatarm_service_tests DISCOVERY_TIMEOUT 60)
 file(GLOB FLOATARM_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.cpp)
 if(FLOATARM_API_TESTS)
   add_executable(floatarm_api_tests ${FLOATARM_API_TESTS})
+  # SQLite: the durability tests read which points a stopped server holds from its file.
+  find_package(SQLite3 REQUIRED)
   target_link_libraries(floatarm_api_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-    Threads::Threads GTest::gtest_main)
+    SQLite::SQLite3 Threads::Threads GTest::gtest_main)
   target_include_directories(floatarm_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(floatarm_api_tests PRIVATE
     FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"

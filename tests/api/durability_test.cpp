@@ -2,8 +2,12 @@
 // and every point ends exactly once with the results of a clean run; SIGTERM
 // exits 0 promptly and the work carries on at the next start.
 
+#include <sqlite3.h>
+#include <sys/wait.h>
+
 #include <map>
 #include <set>
+#include <thread>
 
 #include "api_fixture.hpp"
 
@@ -44,8 +48,61 @@ std::vector<Json> all_results(Api& http, const std::string& url, int total) {
   return items;
 }
 
+// The points of sweep `sweep_id` that the database says are running, read
+// on a connection of its own (the server may be stopped). Empty on error.
+std::set<int> running_points_in_file(const fs::path& db, long long sweep_id) {
+  std::set<int> running;
+  sqlite3* connection = nullptr;
+  if (sqlite3_open_v2(db.c_str(), &connection, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(connection, 2000);
+    sqlite3_stmt* query = nullptr;
+    const char* sql =
+        "SELECT point_index FROM sweep_points WHERE sweep_id = ?1 AND state = 'running'";
+    if (sqlite3_prepare_v2(connection, sql, -1, &query, nullptr) == SQLITE_OK) {
+      sqlite3_bind_int64(query, 1, sweep_id);
+      while (sqlite3_step(query) == SQLITE_ROW) running.insert(sqlite3_column_int(query, 0));
+    }
+    sqlite3_finalize(query);
+  }
+  sqlite3_close(connection);
+  return running;
+}
+
+long long id_of(const std::string& url) { return std::stoll(url.substr(url.rfind('/') + 1)); }
+
 class Durability : public ApiTest {
  protected:
+  // SIGKILL while points of the sweep at `url` run, without a race: the server
+  // is stopped (SIGSTOP), its running points are read from the file, and it is
+  // killed while still stopped, so nothing finishes between the read and the
+  // kill. Returns the points running at the kill, read from the file after it.
+  // A stop that falls between two points (none running) is undone and tried
+  // again a few milliseconds later; fails when no stop in 10 s found one.
+  std::set<int> kill9_while_points_run(const std::string& url) {
+    const auto deadline = Clock::now() + 10s;
+    while (Clock::now() < deadline) {
+      server().send_signal(SIGSTOP);
+      int status = 0;
+      if (::waitpid(server().pid(), &status, WUNTRACED) != server().pid() || !WIFSTOPPED(status)) {
+        ADD_FAILURE() << "the server did not stop: " << ServerProcess::describe_status(status);
+        return {};
+      }
+      if (!running_points_in_file(server().db(), id_of(url)).empty()) {
+        server().kill9();  // SIGKILL ends a stopped process too
+        // Read again now that nothing holds the file: the first connection
+        // recovers the write-ahead log as the restarted server will, so this
+        // is what it finds (the stopped read may miss a commit whose
+        // write-ahead-log frame was written but not yet indexed).
+        return running_points_in_file(server().db(), id_of(url));
+      }
+      server().send_signal(SIGCONT);
+      std::this_thread::sleep_for(3ms);
+    }
+    ADD_FAILURE() << "no point of " << url << " was running at any stop in 10 s";
+    server().kill9();
+    return {};
+  }
+
   // durable_sweep(), submitted and running: some, not all, of its points done.
   struct RunningSweep {
     Json doc;
@@ -125,11 +182,9 @@ TEST_F(Durability, KillNineDuringASweepLosesAndDuplicatesNothing) {
   ASSERT_GE(total, 150);
   const std::string& url = started.url;
   Json& before = started.before;
-  Json running = http.get(url + "/results?state=running").json();
-  server().kill9();
+  const std::set<int> running_at_kill = kill9_while_points_run(url);
+  ASSERT_FALSE(running_at_kill.empty());
   ASSERT_LT(done_of(before), total) << "the sweep finished before the kill: make it larger";
-  std::set<int> running_at_kill;
-  for (Json& item : running["items"]) running_at_kill.insert(item["index"].get<int>());
 
   // Restart on the same database: nothing is lost, and it carries on.
   start_server();
@@ -150,18 +205,14 @@ TEST_F(Durability, KillNineDuringASweepLosesAndDuplicatesNothing) {
 
   const std::vector<int> attempts = expect_complete_and_equal_to_cli(again, url, doc, total);
   // A point running at the kill is claimed again with its attempt counted:
-  // at most one per worker, and (2 workers busy at the kill) at least one.
-  int retried = 0;
+  // exactly the points running at the kill, at most one per worker.
+  std::set<int> retried;
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     EXPECT_TRUE(attempts[i] == 1 || attempts[i] == 2) << "point " << i << ": " << attempts[i];
-    if (attempts[i] == 2) {
-      ++retried;
-      EXPECT_FALSE(running_at_kill.empty());
-    }
+    if (attempts[i] == 2) retried.insert(static_cast<int>(i));
   }
-  EXPECT_GE(retried, 1) << "no point was running at the kill? running before it: "
-                        << running.dump();
-  EXPECT_LE(retried, 2) << "more points retried than there are workers";
+  EXPECT_EQ(retried, running_at_kill) << "the points retried are the ones running at the kill";
+  EXPECT_LE(retried.size(), 2u) << "more points retried than there are workers";
 }
 
 TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
@@ -213,7 +264,8 @@ TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
   const int total = started.total;
   const std::string& url = started.url;
   Json& before = started.before;
-  server().kill9();
+  const std::set<int> running_at_kill = kill9_while_points_run(url);
+  ASSERT_FALSE(running_at_kill.empty());
   ASSERT_LT(done_of(before), total) << "the sweep finished before the kill";
 
   start_server();
@@ -225,11 +277,13 @@ TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
   EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
   EXPECT_EQ(done_of(sweep), total);
   const int failed = count_of(sweep, "failed");
-  EXPECT_GE(failed, 1) << sweep.dump();
+  EXPECT_EQ(failed, static_cast<int>(running_at_kill.size())) << sweep.dump();
   EXPECT_LE(failed, 2) << "more points abandoned than there are workers: " << sweep.dump();
   Json abandoned = again.get(url + "/results?state=failed").json();
   EXPECT_EQ(abandoned["total"], failed);
   for (Json& item : abandoned["items"]) {
+    EXPECT_EQ(running_at_kill.count(item["index"].get<int>()), 1u)
+        << "abandoned, but not running at the kill: " << item.dump();
     EXPECT_EQ(item["attempts"], 1) << item.dump();
     ASSERT_TRUE(item["error"].is_object() || item["error"].is_string()) << item.dump();
     EXPECT_NE(item["error"].dump().find("abandoned"), std::string::npos) << item.dump();
