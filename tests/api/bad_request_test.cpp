@@ -82,6 +82,18 @@ TEST_F(BadRequests, InvalidValuesAre422WithTheCodecsFieldPath) {
        "training.axes.mass_ratios"},
       {"/api/v1/studies", R"({"training": {}, "optimizer": {"algorithm": "NOPE"}})",
        "optimizer.algorithm"},
+      // A field axis with a value its field cannot take, found when the axis is expanded
+      // (issue 12: these were 500s).
+      {"/api/v1/sweeps", R"({"axes": {"fields": [{"path": "servoing.max_servos", "values": [1.5]}]}})",
+       "axes.fields[0].values[0]"},
+      {"/api/v1/sweeps",
+       R"({"axes": {"fields": [{"path": "integrator.substeps", "values": {"from": 1, "to": 3, "step": 0.5}}]}})",
+       "axes.fields[0].values[1]"},
+      {"/api/v1/sweeps", R"({"axes": {"fields": [{"path": "ik.max_iterations", "values": [1e300]}]}})",
+       "axes.fields[0].values[0]"},
+      {"/api/v1/studies",
+       R"({"training": {"axes": {"fields": [{"path": "servoing.max_servos", "values": [0.5]}]}}})",
+       "training.axes.fields[0].values[0]"},
   };
   for (const Case& c : cases) {
     const Reply reply = http.post(c.path, std::string(c.body));

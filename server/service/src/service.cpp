@@ -2,11 +2,13 @@
 
 #include <thread>
 
+#include "floatarm/core/spec_error.hpp"
 #include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/server/codec/study_documents.hpp"
 #include "floatarm/server/codec/sweep_documents.hpp"
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/study/sweep_runner.hpp"
+#include "floatarm/study/sweep_spec.hpp"
 #include "request_body.hpp"
 
 namespace floatarm::server::service {
@@ -25,6 +27,20 @@ void check_points(std::uint64_t points, std::uint64_t limit, const std::string& 
 codec::Submitted submitted(const std::string& collection, std::int64_t id,
                            std::optional<std::uint64_t> total_points = std::nullopt) {
   return codec::Submitted{collection, id, total_points};
+}
+
+// The grid of a decoded sweep. A field value its field cannot take (1.5 for an
+// integer field) is found only when the axis is expanded: the user's error
+// (422, naming the value), not the server's. `prefix` places the sweep in its
+// document ("training" in a study). Call it after check_points: it expands
+// every axis.
+study::SweepGrid grid_of(const study::SweepSpec& spec, const std::string& prefix = "") {
+  try {
+    return study::SweepGrid(spec);
+  } catch (const core::SpecError& e) {
+    const core::SpecError placed = prefix.empty() ? e : e.prefixed(prefix);
+    throw ServiceError(ErrorKind::Invalid, placed.what(), placed.field());
+  }
 }
 
 [[noreturn]] void not_found(const std::string& kind, std::int64_t id) {
@@ -91,8 +107,9 @@ codec::Submitted Service::submit_job(std::string_view body) {
 
 codec::Submitted Service::submit_sweep(std::string_view body) {
   const study::SweepSpec spec = decode_body(body, codec::decode_sweep_submission);
-  const study::SweepGrid grid(spec);
-  check_points(grid.size(), limits_.max_sweep_points, "axes");
+  // Counted before the grid expands its axes (decoding validated the spec).
+  check_points(study::point_count(spec), limits_.max_sweep_points, "axes");
+  const study::SweepGrid grid = grid_of(spec);
   check_queue_room(grid.size());
   std::vector<store::NewPoint> points;
   points.reserve(grid.size());
@@ -104,10 +121,12 @@ codec::Submitted Service::submit_sweep(std::string_view body) {
 
 codec::Submitted Service::submit_study(std::string_view body) {
   const study::StudySpec spec = decode_body(body, codec::decode_study_submission);
-  check_points(study::SweepGrid(spec.training).size(), limits_.max_sweep_points, "training.axes");
+  check_points(study::point_count(spec.training), limits_.max_sweep_points, "training.axes");
+  grid_of(spec.training, "training");
   if (spec.validation) {
-    check_points(study::SweepGrid(*spec.validation).size(), limits_.max_sweep_points,
+    check_points(study::point_count(*spec.validation), limits_.max_sweep_points,
                  "validation.axes");
+    grid_of(*spec.validation, "validation");
   }
   check_queue_room(1);
   const auto maxeval =
