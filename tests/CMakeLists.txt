@@ -43,6 +43,12 @@ target_link_libraries(floatarm_service_tests PRIVATE floatarm_service floatarm_c
 target_include_directories(floatarm_service_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 gtest_discover_tests(floatarm_service_tests DISCOVERY_TIMEOUT 60)
 
+# The HTTP front's pure parts: request framing and query parsing.
+file(GLOB FLOATARM_HTTP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/*_test.cpp)
+add_executable(floatarm_http_tests ${FLOATARM_HTTP_TESTS})
+target_link_libraries(floatarm_http_tests PRIVATE floatarm_http GTest::gtest_main)
+gtest_discover_tests(floatarm_http_tests DISCOVERY_TIMEOUT 60)
+
 # The HTTP API against a real `floatarm serve` process on an ephemeral port.
 file(GLOB FLOATARM_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.cpp)
 if(FLOATARM_API_TESTS)
