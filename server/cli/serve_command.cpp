@@ -13,6 +13,7 @@
 #include <iostream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "commands.hpp"
 #include "errors.hpp"
@@ -37,6 +38,33 @@ std::uint64_t parse_count(const ParsedArguments& args, std::string_view name, st
                    std::to_string(max) + "] (got \"" + *text + "\")");
 }
 
+double parse_seconds(const ParsedArguments& args, std::string_view name, double fallback, double min, double max) {
+  const std::optional<std::string> text = args.value(name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const double seconds = std::stod(*text, &used);
+    if (used == text->size() && seconds >= min && seconds <= max) return seconds;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(std::string(name) + ": must be a number of seconds in [" + std::to_string(min).substr(0, 4) + ", " +
+                   std::to_string(static_cast<long long>(max)) + "] (got \"" + *text + "\")");
+}
+
+std::vector<std::string> comma_list(const std::optional<std::string>& text) {
+  std::vector<std::string> items;
+  if (!text) return items;
+  std::size_t start = 0;
+  while (start <= text->size()) {
+    const std::size_t comma = text->find(',', start);
+    const std::string item = text->substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) items.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return items;
+}
+
 std::string default_web_root() {
   const std::filesystem::path root = FLOATARM_DEFAULT_WEB_ROOT;
   return std::filesystem::is_directory(root) ? root.string() : std::string();
@@ -58,6 +86,15 @@ void keep_freed_memory_for_reuse() {
 #endif
 }
 
+// When the API has been idle a while, what requests and jobs freed goes back
+// to the kernel (the thresholds above keep it while they run): every arena,
+// not only the top of each heap.
+void give_freed_memory_back() {
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
+}
+
 int run(const ParsedArguments& args) {
   keep_freed_memory_for_reuse();
   service::ServiceLimits limits;
@@ -72,6 +109,11 @@ int run(const ParsedArguments& args) {
   options.port = static_cast<int>(parse_count(args, "--port", 8080, 0, 65535));
   options.max_body_bytes = parse_count(args, "--max-body-bytes", options.max_body_bytes, 1024, 1u << 30);
   options.cors_origin = args.value("--cors-origin").value_or("");
+  options.request_timeout_s = parse_seconds(args, "--request-timeout-s", options.request_timeout_s, 0.1, 3600);
+  options.max_connections_per_client =
+      parse_count(args, "--max-connections-per-client", options.max_connections_per_client, 1, 1'000'000);
+  options.allowed_hosts = comma_list(args.value("--allowed-host"));
+  options.when_idle = give_freed_memory_back;
   if (const auto token = args.value("--token")) {
     options.token = *token;
   } else if (const char* env = std::getenv("FLOATARM_TOKEN")) {
@@ -132,7 +174,10 @@ constexpr OptionSpec kOptions[] = {
     {"--workers", "N", "worker threads (default 0 = one per core)"},
     {"--token", "TOKEN", "require 'Authorization: Bearer TOKEN' on POST (or FLOATARM_TOKEN)"},
     {"--web-root", "DIR", "serve the dashboard from DIR (default: the project's web/dist)"},
-    {"--cors-origin", "ORIGIN", "send CORS headers allowing ORIGIN (default: none)"},
+    {"--cors-origin", "ORIGIN", "send CORS headers allowing ORIGIN, and accept its POSTs (default: none)"},
+    {"--allowed-host", "NAMES", "host names to answer besides IP addresses and localhost, comma-separated"},
+    {"--request-timeout-s", "S", "a request's head and body must arrive within S s of its first byte (default 10)"},
+    {"--max-connections-per-client", "N", "connections from one address before 503 (default 1024)"},
     {"--max-body-bytes", "N", "largest request body (default 8388608)"},
     {"--queue-limit", "N", "queued units (jobs, points, studies) before 429 (default 200000)"},
     {"--max-sweep-points", "N", "points in one sweep before 413 (default 100000)"},

@@ -1,10 +1,11 @@
 #include "floatarm/server/http/api_server.hpp"
 
 #include <httplib.h>
-#include <sys/socket.h>
 
+#include <limits>
 #include <stdexcept>
 
+#include "connection_front.hpp"
 #include "floatarm/server/codec/api_documents.hpp"
 #include "floatarm/server/codec/heuristics_documents.hpp"
 #include "floatarm/server/codec/openapi_document.hpp"
@@ -12,6 +13,7 @@
 #include "floatarm/server/http/error_response.hpp"
 #include "floatarm/server/http/query.hpp"
 #include "openapi_text.hpp"
+#include "request_guards.hpp"
 
 namespace floatarm::server::http {
 namespace {
@@ -25,6 +27,10 @@ constexpr const char* kJson = "application/json";
 void reply(httplib::Response& response, int status, const std::string& body) {
   response.status = status;
   response.set_content(body, kJson);
+}
+
+void reply_error(httplib::Response& response, int status, const std::string& message, const std::string& field) {
+  reply(response, status, codec::error_document(message, field));
 }
 
 void reply_csv(httplib::Response& response, const std::string& body, const std::string& filename) {
@@ -41,27 +47,26 @@ httplib::Server::Handler guarded(Route route) {
     try {
       route(request, response);
     } catch (const ServiceError& e) {
-      response.status = http_status(e.kind());
-      response.set_content(codec::error_document(e.what(), e.field()), kJson);
+      reply_error(response, http_status(e.kind()), e.what(), e.field());
     } catch (const std::exception& e) {
-      response.status = 500;
-      response.set_content(codec::error_document(std::string("internal error: ") + e.what(), ""), kJson);
+      reply_error(response, 500, std::string("internal error: ") + e.what(), "");
     }
   };
 }
 
-// Constant-time comparison, so the token cannot be guessed byte by byte from timings.
-bool same_secret(const std::string& given, const std::string& expected) {
-  unsigned char difference = given.size() == expected.size() ? 0 : 1;
-  for (std::size_t i = 0; i < given.size(); ++i) {
-    difference |= static_cast<unsigned char>(given[i] ^ expected[i % std::max<std::size_t>(1, expected.size())]);
-  }
-  return difference == 0;
+// A route that takes the query parameters `known` only (check_query_names).
+template <class Route>
+httplib::Server::Handler guarded(std::initializer_list<std::string_view> known, Route route) {
+  return guarded([known = std::vector<std::string_view>(known), route](const httplib::Request& request,
+                                                                       httplib::Response& response) {
+    check_query_names(request, known);
+    route(request, response);
+  });
 }
 
 std::string default_error_message(int status) {
   switch (status) {
-    case 400: return "bad request: the HTTP request could not be read (a POST needs a Content-Length, even 0)";
+    case 400: return "bad request: the HTTP request could not be read";
     case 404: return "no such resource";
     case 405: return "method not allowed";
     case 413: return "the request body is too large";
@@ -69,17 +74,52 @@ std::string default_error_message(int status) {
   }
 }
 
+// httplib's request parsing, routing and response writing, on one request
+// the front has already read whole (process_request is protected).
+class Router final : public httplib::Server {
+ public:
+  HandledRequest handle(std::string_view request, const Peer& peer, bool close_requested) {
+    HandledRequest handled;
+    BufferedStream stream(request, peer, handled.response);
+    bool connection_closed = false;
+    process_request(stream, close_requested, connection_closed, {});
+    const std::size_t head_end = handled.response.find("\r\n\r\n");
+    handled.close = close_requested || connection_closed ||
+                    handled.response.substr(0, head_end).find("\r\nConnection: close\r\n") != std::string::npos;
+    return handled;
+  }
+};
+
+FrontOptions front_options(const HttpOptions& options) {
+  FrontOptions front;
+  front.framing.max_body_bytes = options.max_body_bytes;
+  front.request_timeout = std::chrono::milliseconds(static_cast<long long>(options.request_timeout_s * 1000.0));
+  front.max_connections_per_client = options.max_connections_per_client;
+  front.handler_threads = options.http_threads;
+  front.when_idle = options.when_idle;
+  return front;
+}
+
 }  // namespace
 
 struct ApiServer::Impl {
   service::Service& service;
   HttpOptions options;
-  httplib::Server server;
-  int listen_socket = -1;
+  Router router;
+  ConnectionFront front;
   // The contract with the study tables' lists filled in (openapi_document.hpp).
   const std::string openapi = codec::openapi_document(kOpenApiText);
 
-  Impl(service::Service& s, HttpOptions o) : service(s), options(std::move(o)) {}
+  Impl(service::Service& s, HttpOptions o)
+      : service(s),
+        options(std::move(o)),
+        front(front_options(options),
+              [this](std::string_view request, const Peer& peer, bool close_requested) {
+                return router.handle(request, peer, close_requested);
+              },
+              [](int status, const std::string& message, const std::string& field) {
+                return refusal_response(status, codec::error_document(message, field));
+              }) {}
 
   void configure();
   void add_job_routes();
@@ -88,70 +128,44 @@ struct ApiServer::Impl {
 };
 
 void ApiServer::Impl::configure() {
-  const unsigned threads = options.http_threads;
-  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  // httplib's default options set SO_REUSEPORT, which lets a second server
-  // bind the same port and take half its connections: only SO_REUSEADDR here
-  // (a restart may rebind at once), so a port in use is an error. The socket
-  // is kept to widen its listen backlog after bind (see bind()).
-  server.set_socket_options([this](int socket) {
-    const int yes = 1;
-    setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    listen_socket = socket;
-  });
-  server.set_payload_max_length(options.max_body_bytes);
-  server.set_keep_alive_max_count(1000);
-  // Replies are small and written in pieces (headers, body): without
-  // TCP_NODELAY, Nagle's algorithm meets the client's delayed ACK and a
-  // request can wait 40 ms for nothing.
-  server.set_tcp_nodelay(true);
-  // An idle keep-alive connection holds a pool thread, and stop() waits for
-  // it: two seconds keeps a shutdown prompt and the pool free.
-  server.set_keep_alive_timeout(2);
+  router.set_payload_max_length(options.max_body_bytes);
+  // What httplib announces in its Keep-Alive header: the front's behaviour.
+  router.set_keep_alive_timeout(2);
+  router.set_keep_alive_max_count(FrontOptions{}.max_requests_per_connection);
 
-  server.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
-    // A configured token guards every mutation; reads, and the pure
-    // computation of /heuristics, stay open.
-    if (!options.token.empty() && request.method == "POST" && request.path != "/api/v1/heuristics") {
-      const std::string header = request.get_header_value("Authorization");
-      const std::string prefix = "Bearer ";
-      if (!header.starts_with(prefix) || !same_secret(header.substr(prefix.size()), options.token)) {
-        response.status = 401;
-        response.set_header("WWW-Authenticate", "Bearer");
-        // The body was not read: close, or its bytes would be taken for the next request.
-        response.set_header("Connection", "close");
-        response.set_content(
-            codec::error_document("a bearer token is required for this request (Authorization: Bearer <token>)", ""),
-            kJson);
-        return httplib::Server::HandlerResponse::Handled;
-      }
+  router.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
+    if (const std::optional<Refusal> refused = refuse_hostile_request(request, options)) {
+      response.status = refused->status;
+      if (refused->status == 401) response.set_header("WWW-Authenticate", "Bearer");
+      response.set_content(codec::error_document(refused->message, refused->field), kJson);
+      return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   if (!options.cors_origin.empty()) {
-    server.set_post_routing_handler([this](const httplib::Request&, httplib::Response& response) {
+    router.set_post_routing_handler([this](const httplib::Request&, httplib::Response& response) {
       response.set_header("Access-Control-Allow-Origin", options.cors_origin);
-      response.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type");
+      response.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Idempotency-Key");
       response.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
     });
-    server.Options(R"(/api/v1/.*)", [](const httplib::Request&, httplib::Response& response) {
+    router.Options(R"(/api/v1/.*)", [](const httplib::Request&, httplib::Response& response) {
       response.status = 204;
     });
   }
-  server.set_error_handler([](const httplib::Request&, httplib::Response& response) {
+  router.set_error_handler([](const httplib::Request&, httplib::Response& response) {
     if (response.body.empty()) response.set_content(codec::error_document(default_error_message(response.status), ""), kJson);
   });
 
-  server.Get("/api/v1/health", guarded([this](const httplib::Request&, httplib::Response& response) {
+  router.Get("/api/v1/health", guarded({}, [this](const httplib::Request&, httplib::Response& response) {
                reply(response, 200, codec::health_document(service.health()));
              }));
-  server.Get("/api/v1/openapi.json", [this](const httplib::Request&, httplib::Response& response) {
-    response.set_content(openapi, kJson);
-  });
-  server.Get("/api/v1/coefficients", guarded([this](const httplib::Request&, httplib::Response& response) {
+  router.Get("/api/v1/openapi.json", guarded({}, [this](const httplib::Request&, httplib::Response& response) {
+               response.set_content(openapi, kJson);
+             }));
+  router.Get("/api/v1/coefficients", guarded({}, [this](const httplib::Request&, httplib::Response& response) {
                reply(response, 200, codec::coefficients_document(service.coefficient_tables()));
              }));
-  server.Post("/api/v1/heuristics", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post("/api/v1/heuristics", guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                 reply(response, 200, codec::encode_heuristics(service.heuristics(request.body)));
               }));
   add_job_routes();
@@ -159,15 +173,15 @@ void ApiServer::Impl::configure() {
   add_study_routes();
 
   // The dashboard: files from the web root only (httplib refuses paths with
-  // "..", and "/" serves index.html).
-  if (!options.web_root.empty() && !server.set_mount_point("/", options.web_root)) {
+  // "..", the guards refuse control bytes such as %00, and "/" serves index.html).
+  if (!options.web_root.empty() && !router.set_mount_point("/", options.web_root)) {
     throw std::runtime_error("--web-root " + options.web_root + ": not a folder");
   }
 }
 
 template <class Submit>
 httplib::Server::Handler submission(Submit submit) {
-  return guarded([submit](const httplib::Request& request, httplib::Response& response) {
+  return guarded({}, [submit](const httplib::Request& request, httplib::Response& response) {
     const codec::Submitted submitted = submit(request.body);
     response.set_header("Location", submitted.location());
     reply(response, 202, codec::submitted_document(submitted));
@@ -175,16 +189,16 @@ httplib::Server::Handler submission(Submit submit) {
 }
 
 void ApiServer::Impl::add_job_routes() {
-  server.Post("/api/v1/jobs", submission([this](const std::string& body) { return service.submit_job(body); }));
-  server.Get("/api/v1/jobs", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post("/api/v1/jobs", submission([this](const std::string& body) { return service.submit_job(body); }));
+  router.Get("/api/v1/jobs", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::jobs_document(service.jobs(query_state(request), page), page));
              }));
-  server.Get(R"(/api/v1/jobs/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Get(R"(/api/v1/jobs/(\d+))", guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                reply(response, 200, codec::job_document(service.job(path_id(request)), true));
              }));
-  server.Get(R"(/api/v1/jobs/(\d+)/trajectory)",
-             guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Get(R"(/api/v1/jobs/(\d+)/trajectory)",
+             guarded({"format"}, [this](const httplib::Request& request, httplib::Response& response) {
                const std::int64_t id = path_id(request);
                if (wants_csv(request)) {
                  reply_csv(response, codec::trajectory_csv(service.job_trajectory(id)),
@@ -193,23 +207,23 @@ void ApiServer::Impl::add_job_routes() {
                  reply(response, 200, service.job_trajectory(id));
                }
              }));
-  server.Post(R"(/api/v1/jobs/(\d+)/cancel)",
-              guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post(R"(/api/v1/jobs/(\d+)/cancel)",
+              guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                 reply(response, 200, codec::job_document(service.cancel_job(path_id(request)), true));
               }));
 }
 
 void ApiServer::Impl::add_sweep_routes() {
-  server.Post("/api/v1/sweeps", submission([this](const std::string& body) { return service.submit_sweep(body); }));
-  server.Get("/api/v1/sweeps", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post("/api/v1/sweeps", submission([this](const std::string& body) { return service.submit_sweep(body); }));
+  router.Get("/api/v1/sweeps", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::sweeps_document(service.sweeps(query_state(request), page), page));
              }));
-  server.Get(R"(/api/v1/sweeps/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Get(R"(/api/v1/sweeps/(\d+))", guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                reply(response, 200, codec::sweep_document(service.sweep(path_id(request))));
              }));
-  server.Get(R"(/api/v1/sweeps/(\d+)/results)",
-             guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Get(R"(/api/v1/sweeps/(\d+)/results)",
+             guarded({"state", "mass_ratio", "target_x", "target_y", "schedule", "limit", "offset", "format"}, [this](const httplib::Request& request, httplib::Response& response) {
                const std::int64_t id = path_id(request);
                store::PointFilter filter;
                filter.state = query_state(request);
@@ -217,6 +231,9 @@ void ApiServer::Impl::add_sweep_routes() {
                filter.target_x_m = query_number(request, "target_x");
                filter.target_y_m = query_number(request, "target_y");
                if (const auto schedule = query_integer(request, "schedule")) {
+                 if (*schedule < 0 || *schedule > std::numeric_limits<int>::max()) {
+                   throw ServiceError(ErrorKind::Invalid, "schedule: must be a schedule index >= 0", "schedule");
+                 }
                  filter.schedule_index = static_cast<int>(*schedule);
                }
                if (wants_csv(request)) {
@@ -231,31 +248,31 @@ void ApiServer::Impl::add_sweep_routes() {
                        codec::sweep_results_document(service.sweep_results(id, filter, query_page(request))));
                }
              }));
-  server.Post(R"(/api/v1/sweeps/(\d+)/cancel)",
-              guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post(R"(/api/v1/sweeps/(\d+)/cancel)",
+              guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                 reply(response, 200, codec::sweep_document(service.cancel_sweep(path_id(request))));
               }));
 }
 
 void ApiServer::Impl::add_study_routes() {
-  server.Post("/api/v1/studies", submission([this](const std::string& body) { return service.submit_study(body); }));
-  server.Get("/api/v1/studies", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post("/api/v1/studies", submission([this](const std::string& body) { return service.submit_study(body); }));
+  router.Get("/api/v1/studies", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::studies_document(service.studies(query_state(request), page), page));
              }));
-  server.Get(R"(/api/v1/studies/(\d+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Get(R"(/api/v1/studies/(\d+))", guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                reply(response, 200, codec::study_document(service.study(path_id(request)), true));
              }));
-  server.Get(R"(/api/v1/studies/(\d+)/evaluations)",
-             guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Get(R"(/api/v1/studies/(\d+)/evaluations)",
+             guarded({"after", "limit"}, [this](const httplib::Request& request, httplib::Response& response) {
                const std::int64_t after = query_integer(request, "after").value_or(-1);
                const store::Page page = query_page(request, 10000);
                const std::uint64_t limit = request.has_param("limit") ? page.limit : 1000;
                reply(response, 200,
                      codec::study_evaluations_document(service.study_evaluations(path_id(request), after, limit)));
              }));
-  server.Post(R"(/api/v1/studies/(\d+)/cancel)",
-              guarded([this](const httplib::Request& request, httplib::Response& response) {
+  router.Post(R"(/api/v1/studies/(\d+)/cancel)",
+              guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                 reply(response, 200, codec::study_document(service.cancel_study(path_id(request)), false));
               }));
 }
@@ -267,23 +284,10 @@ ApiServer::ApiServer(service::Service& service, HttpOptions options)
 
 ApiServer::~ApiServer() = default;
 
-int ApiServer::bind() {
-  const HttpOptions& o = impl_->options;
-  const int port = o.port == 0 ? impl_->server.bind_to_any_port(o.host)
-                               : (impl_->server.bind_to_port(o.host, o.port) ? o.port : -1);
-  if (port <= 0) {
-    throw std::runtime_error("cannot listen on " + o.host + ":" + std::to_string(o.port) +
-                             " (address in use or not available)");
-  }
-  // httplib listens with a backlog of 5: 32 clients connecting at once
-  // overflow it, and a dropped SYN is retried after 1 s. Listening again on
-  // the bound socket only changes the backlog.
-  if (impl_->listen_socket >= 0) ::listen(impl_->listen_socket, SOMAXCONN);
-  return port;
-}
+int ApiServer::bind() { return impl_->front.bind(impl_->options.host, impl_->options.port); }
 
-void ApiServer::serve() { impl_->server.listen_after_bind(); }
+void ApiServer::serve() { impl_->front.run(); }
 
-void ApiServer::stop() { impl_->server.stop(); }
+void ApiServer::stop() { impl_->front.stop(); }
 
 }  // namespace floatarm::server::http

@@ -1,11 +1,16 @@
 #pragma once
-// The HTTP front of `floatarm serve` (docs/api.md): cpp-httplib routes that
-// only read the request, call the Service and write its JSON; the bearer
-// token, the body-size limit, CORS and the static dashboard from one folder.
+// The HTTP front of `floatarm serve` (docs/api.md): an event loop holds the
+// connections and reads whole requests under a deadline
+// (connection_front.hpp); cpp-httplib parses and routes each one on a pool
+// thread; the routes only read the request, call the Service and write its
+// JSON. Also here: the Host and Origin checks (DNS rebinding, cross-site
+// submissions), the bearer token, CORS and the static dashboard from one folder.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "floatarm/server/service/service.hpp"
 
@@ -18,7 +23,18 @@ struct HttpOptions {
   std::string web_root;                  // "" = no static files
   std::string cors_origin;               // "" = no CORS headers
   std::size_t max_body_bytes = 8u << 20;  // larger bodies get 413
-  unsigned http_threads = 64;            // connections served at once (keep-alive holds one)
+  // Requests handled at once. Connections cost no thread (a slow or idle one
+  // holds only its buffer), so this is sized for the store and the CPU.
+  unsigned http_threads = 16;
+  double request_timeout_s = 10.0;             // first byte to last of one request; 408 after
+  std::size_t max_connections_per_client = 1024;  // per remote address; the next gets 503
+  // Host names (besides IP literals and localhost) this server answers to:
+  // any other Host is refused with 403, so a page on a rebound DNS name
+  // cannot read the API.
+  std::vector<std::string> allowed_hosts;
+  // Called on the front's thread every few seconds while no request arrives
+  // (`floatarm serve` gives freed memory back to the kernel there).
+  std::function<void()> when_idle;
 };
 
 class ApiServer {

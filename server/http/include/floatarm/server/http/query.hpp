@@ -1,17 +1,30 @@
 #pragma once
-// Query parameters read strictly: a number that is not one is Malformed (400),
-// a value out of range or an unknown state is Invalid (422), each naming the
-// parameter.
+// Query parameters read strictly from the raw request target: a name the
+// endpoint does not take, a name given twice, a bad percent-escape or a value
+// that is not a number is Malformed (400); a value out of range or an unknown
+// state is Invalid (422). Each error names the parameter as the user wrote it.
+// A value keeps every byte after the first '=': "?limit=abc=2" is the value
+// "abc=2", not a number.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <httplib.h>
 
 #include "floatarm/server/store/store.hpp"
 
 namespace floatarm::server::http {
+
+// The parameters of `target` (the part after '?'), decoded ('+' is a space).
+// Throws ServiceError (Malformed) for a repeated name or a bad escape.
+std::map<std::string, std::string> parse_query(std::string_view target);
+
+// Refuses a parameter that is not in `known`, naming it and the known ones.
+void check_query_names(const httplib::Request& request, const std::vector<std::string_view>& known);
 
 std::optional<double> query_number(const httplib::Request& request, const std::string& name);
 std::optional<std::int64_t> query_integer(const httplib::Request& request, const std::string& name);
