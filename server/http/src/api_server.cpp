@@ -231,8 +231,11 @@ void ApiServer::Impl::add_sweep_routes() {
                filter.target_x_m = query_number(request, "target_x");
                filter.target_y_m = query_number(request, "target_y");
                if (const auto schedule = query_integer(request, "schedule")) {
-                 if (*schedule < 0 || *schedule > std::numeric_limits<int>::max()) {
-                   throw ServiceError(ErrorKind::Invalid, "schedule: must be a schedule index >= 0", "schedule");
+                 // -1 is the base scenario's own schedule (no schedules axis).
+                 if (*schedule < -1 || *schedule > std::numeric_limits<int>::max()) {
+                   throw ServiceError(ErrorKind::Invalid,
+                                      "schedule: must be a schedule index >= 0, or -1 for the base's schedule",
+                                      "schedule");
                  }
                  filter.schedule_index = static_cast<int>(*schedule);
                }

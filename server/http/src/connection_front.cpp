@@ -73,6 +73,7 @@ struct Connection {
 
 struct Task {
   std::uint64_t connection = 0;
+  int fd = -1;
   std::string request;
   Peer peer;
   bool close_requested = false;
@@ -81,6 +82,7 @@ struct Task {
 struct Done {
   std::uint64_t connection = 0;
   HandledRequest handled;
+  std::size_t sent = 0;  // bytes the pool thread already wrote
 };
 
 std::string address_text(const sockaddr_storage& address, int* port) {
@@ -193,12 +195,19 @@ struct ConnectionFront::Impl {
         task_ready.wait(lock, [&] { return take_task(task, large) || (pool_stopping && small_tasks.empty() && large_tasks.empty()); });
         if (task.request.empty()) return;  // stopping, nothing left
       }
-      Done result{task.connection, {}};
+      Done result{task.connection, {}, 0};
       try {
         result.handled = handler(task.request, task.peer, task.close_requested);
       } catch (const std::exception& e) {
         result.handled = {refusal(500, std::string("internal error: ") + e.what(), ""), true};
       }
+      // The response goes out from here when the socket takes it, one
+      // wake-up of the loop sooner; the loop writes what is left. Safe: while
+      // a request is handled the loop neither reads, writes nor closes its
+      // connection, and a connection has one request in a handler at a time.
+      const ssize_t n = ::send(task.fd, result.handled.response.data(), result.handled.response.size(),
+                               MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) result.sent = static_cast<std::size_t>(n);
       {
         std::lock_guard lock(mutex);
         if (large) {
@@ -403,6 +412,7 @@ struct ConnectionFront::Impl {
   void dispatch(std::uint64_t id, Connection& connection, std::size_t request_bytes) {
     Task task;
     task.connection = id;
+    task.fd = connection.fd;
     task.request = connection.received.substr(0, request_bytes);
     task.peer = connection.peer;
     task.close_requested = ++connection.requests >= options.max_requests_per_connection ||
@@ -429,9 +439,10 @@ struct ConnectionFront::Impl {
 
   // --- writing ----------------------------------------------------------
 
-  void send_response(std::uint64_t id, Connection& connection, std::string response, bool close, Clock::time_point now) {
+  void send_response(std::uint64_t id, Connection& connection, std::string response, bool close, Clock::time_point now,
+                     std::size_t already_sent = 0) {
     connection.sending = std::move(response);
-    connection.sent = 0;
+    connection.sent = already_sent;
     connection.close_after_write = close;
     connection.last_write_progress = now;
     connection.state = State::Writing;
@@ -493,7 +504,8 @@ struct ConnectionFront::Impl {
     last_activity = now;
     const auto found = connections.find(result.connection);
     if (found == connections.end()) return;
-    send_response(found->first, found->second, std::move(result.handled.response), result.handled.close, now);
+    send_response(found->first, found->second, std::move(result.handled.response), result.handled.close, now,
+                  result.sent);
   }
 
   void take_done(Clock::time_point now) {

@@ -25,7 +25,7 @@ struct HttpOptions {
   std::size_t max_body_bytes = 8u << 20;  // larger bodies get 413
   // Requests handled at once. Connections cost no thread (a slow or idle one
   // holds only its buffer), so this is sized for the store and the CPU.
-  unsigned http_threads = 16;
+  unsigned http_threads = 64;
   double request_timeout_s = 10.0;             // first byte to last of one request; 408 after
   std::size_t max_connections_per_client = 1024;  // per remote address; the next gets 503
   // Host names (besides IP literals and localhost) this server answers to:
