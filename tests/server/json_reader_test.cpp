@@ -23,6 +23,20 @@ SpecError error_of(F&& f) {
   return SpecError("", "");
 }
 
+TEST(JsonReader, ControlCharactersAreEscapedInPathsAndNeverCut) {
+  EXPECT_EQ(escape_control(std::string("a\0b", 3)), "a\\u0000b");
+  EXPECT_EQ(escape_control("\x01\n\x7f\x1f"), "\\u0001\\u000a\\u007f\\u001f");
+  EXPECT_EQ(escape_control("masse_\xc3\xa9"), "masse_\xc3\xa9");  // UTF-8 stays as written
+  EXPECT_EQ(member_path("a", std::string("k\0x", 3)), "a.k\\u0000x");
+  const Json object = Json::parse("{\"ok\": 1, \"bad\\u0000key\": 2}");
+  const SpecError e = error_of([&] {
+    ObjectReader reader(object, "");
+    reader.get("ok");
+    reader.finish();
+  });
+  EXPECT_STREQ(e.what(), "bad\\u0000key: unknown field");
+}
+
 TEST(JsonReader, PathsJoin) {
   EXPECT_EQ(member_path("", "mass_kg"), "mass_kg");
   EXPECT_EQ(member_path("links[0]", "body"), "links[0].body");

@@ -55,6 +55,16 @@ TEST(JsonText, OverflowingNumberIsMalformed) {
   EXPECT_NE(e.detail().find("overflow"), std::string::npos) << e.detail();
 }
 
+TEST(JsonText, DuplicateMemberWithAControlCharacterIsNamedWhole) {
+  try {
+    parse_json(R"({"k\u0000x": 1, "k\u0000x": 2})");
+    FAIL() << "duplicate accepted";
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "k\\u0000x");
+    EXPECT_STREQ(e.what(), "k\\u0000x: duplicate field");
+  }
+}
+
 TEST(JsonText, EmptyTruncatedAndTrailingTextAreMalformed) {
   EXPECT_EQ(parse_error_of("").byte(), 1u);
   parse_error_of(R"({"a": [1, 2)");

@@ -27,7 +27,8 @@ study::Algorithm read_algorithm(const Json& value, const std::string& path) {
   const std::string name = read_string(value, path);
   if (const auto algorithm = study::algorithm_from_name(name)) return *algorithm;
   throw core::SpecError(
-      path, "must be one of " + quoted_names(study::kAlgorithmTable) + " (got \"" + name + "\")");
+      path, "must be one of " + quoted_names(study::kAlgorithmTable) + " (got \"" +
+                escape_control(name) + "\")");
 }
 
 void read_stopping_members(ObjectReader& reader, study::StoppingCriteria& stopping) {
@@ -68,7 +69,8 @@ void read_coefficient_members(ObjectReader& reader, study::CoefficientSpec& spec
 study::Coefficient coefficient_named(const std::string& name, const std::string& path) {
   if (const auto c = study::coefficient_from_name(name)) return *c;
   throw core::SpecError(
-      path, "must be one of " + quoted_names(study::kCoefficientTable) + " (got \"" + name + "\")");
+      path, "must be one of " + quoted_names(study::kCoefficientTable) + " (got \"" +
+                escape_control(name) + "\")");
 }
 
 void read_study_members(ObjectReader& reader, study::StudySpec& spec) {

@@ -86,6 +86,12 @@ study::SweepAxes axes_from_json(const Json& value, const std::string& path) {
       ObjectReader field(array[i], element_path(at, i));
       study::FieldAxis axis;
       axis.path = read_string(field.require("path"), field.path_of("path"));
+      // No field's path holds a control character; refused here so the
+      // message can show the path whole (study's would end at a NUL).
+      if (const std::string shown = escape_control(axis.path); shown != axis.path) {
+        throw core::SpecError(field.path_of("path"),
+                              "'" + shown + "' is not a numeric scenario field a sweep can set");
+      }
       axis.values = values_from_json(field.require("values"), field.path_of("values"));
       field.finish();
       axes.fields.push_back(std::move(axis));

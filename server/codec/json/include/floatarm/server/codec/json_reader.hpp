@@ -22,7 +22,12 @@
 
 namespace floatarm::server::codec {
 
-// `parent.key`, or `key` when parent is the root ("").
+// `text` with every control character (below U+0020, and U+007F) written as
+// \u00XX: what a user wrote, whole and on one line, for an error's field or
+// message (an embedded NUL would otherwise cut the C string of what()).
+std::string escape_control(std::string_view text);
+
+// `parent.key`, or `key` when parent is the root (""); the key escape_control()ed.
 std::string member_path(std::string_view parent, std::string_view key);
 // `parent[index]`.
 std::string element_path(std::string_view parent, std::size_t index);
@@ -92,7 +97,8 @@ Enum read_enum(const Json& value, const std::string& path,
     if (name == text) return choice;
     listed += (listed.empty() ? "\"" : ", \"") + std::string(name) + "\"";
   }
-  throw core::SpecError(path, "must be one of " + listed + " (got \"" + text + "\")");
+  throw core::SpecError(path,
+                        "must be one of " + listed + " (got \"" + escape_control(text) + "\")");
 }
 
 }  // namespace floatarm::server::codec
