@@ -174,7 +174,15 @@ TEST_F(ServiceTest, SubmissionsAreRefusedWithTheFieldAndTheRightKind) {
   EXPECT_EQ(field, "colour");
   EXPECT_EQ(refusal([&] { service.submit_job(R"({"controller": {"omega_n": -1}})"); }, &field), ErrorKind::Invalid);
   EXPECT_EQ(field, "controller.omega_n");
+  // A list longer than the limit is refused while parsing, naming it (issue 12, item 4).
   EXPECT_EQ(refusal([&] { service.submit_sweep(line_sweep(51)); }, &field), ErrorKind::TooLarge);
+  EXPECT_EQ(field, "axes.targets");
+  // Axes within the limit whose product is not: the service counts them (field axes).
+  EXPECT_EQ(refusal([&] {
+              service.submit_sweep(R"({"axes": {"mass_ratios": [3, 5, 10, 25, 50, 100, 3.5, 4],
+                                                 "targets": {"x_m": [0, 0.5, 1, 1.5, 2, 2.5, 3], "y_m": [1]}}})");
+            }, &field),
+            ErrorKind::TooLarge);
   EXPECT_EQ(field, "axes");
   EXPECT_EQ(document(service.submit_sweep(line_sweep(9)))["total_points"], 9);
   service.submit_job("{}");

@@ -41,7 +41,13 @@ HeuristicsPoint point_from_json(const Json& value, const std::string& path) {
 }  // namespace
 
 HeuristicsRequest decode_heuristics_request(std::string_view text, std::size_t max_points) {
-  const Json document = parse_json(text);
+  // Counted while parsing: neither the document nor the work it asks for
+  // grows past max_points points.
+  ParseLimits limits = request_limits(max_points);
+  limits.arrays.push_back({"points", max_points,
+                           "at most " + std::to_string(max_points) + " points per request",
+                           core::SpecError::Kind::Invalid});
+  const Json document = parse_json(text, limits);
   ObjectReader reader(document, "");
   HeuristicsRequest request;
   if (const Json* c = reader.get("coefficients")) {
@@ -52,10 +58,6 @@ HeuristicsRequest decode_heuristics_request(std::string_view text, std::size_t m
   }
   const Json& points = read_array(reader.require("points"), "points");
   reader.finish();
-  // Counted before any point is read: the work a request asks for is bounded.
-  if (points.size() > max_points) {
-    throw core::SpecError("points", "at most " + std::to_string(max_points) + " points per request");
-  }
   for (std::size_t i = 0; i < points.size(); ++i) {
     request.points.push_back(point_from_json(points[i], element_path("points", i)));
   }

@@ -12,6 +12,8 @@
 namespace floatarm::server::codec {
 namespace {
 
+constexpr const char* kTargetPointMessage = "must be [x, y] or [x, y, z] (m)";
+
 template <class Decode>
 auto prefixed(const std::string& prefix, Decode&& decode) -> decltype(decode()) {
   if (prefix.empty()) return decode();
@@ -35,7 +37,7 @@ study::TargetList target_list_from_json(const Json& value, const std::string& pa
     const std::string at = element_path(path, i);
     const Json& point = read_array(array[i], at);
     if (point.size() != 2 && point.size() != 3) {
-      throw core::SpecError(at, "must be [x, y] or [x, y, z] (m)");
+      throw core::SpecError(at, kTargetPointMessage);
     }
     core::Vec3 p = core::Vec3::Zero();
     for (std::size_t k = 0; k < point.size(); ++k) {
@@ -143,6 +145,20 @@ void validate_sweep(const study::SweepSpec& sweep, const std::string& path) {
 }
 
 }  // namespace
+
+void add_sweep_limits(ParseLimits& limits, const std::string& prefix, std::uint64_t max_points) {
+  const std::string axes = member_path(prefix, "axes");
+  const std::string n = std::to_string(max_points);
+  const std::string over = "more than " + n + " entries: a sweep has at most " + n +
+                           " points on this server, and each entry is one point at least";
+  const auto most = static_cast<std::size_t>(max_points);
+  for (const char* list :
+       {"mass_ratios", "targets", "targets.x_m", "targets.y_m", "schedules", "fields[].values"}) {
+    limits.arrays.push_back({member_path(axes, list), most, over, core::SpecError::Kind::OverLimit});
+  }
+  limits.arrays.push_back({member_path(axes, "targets[]"), 3, kTargetPointMessage,
+                           core::SpecError::Kind::Invalid});
+}
 
 std::uint64_t read_unsigned(const Json& value, const std::string& path, std::uint64_t max) {
   if (value.is_number_unsigned()) {

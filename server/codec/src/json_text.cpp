@@ -84,7 +84,9 @@ void check_depth(std::string_view text) {
 }
 
 // Builds the document (a SAX consumer, so the byte position of every error is
-// known, including number overflow) and refuses duplicate members.
+// known) and refuses, by a SpecError naming the path, a duplicate member and
+// a value over the limits, before it is placed: what is built never exceeds
+// them.
 class StrictDomBuilder {
  public:
   using number_integer_t = Json::number_integer_t;
@@ -92,6 +94,8 @@ class StrictDomBuilder {
   using number_float_t = Json::number_float_t;
   using string_t = Json::string_t;
   using binary_t = Json::binary_t;
+
+  explicit StrictDomBuilder(const ParseLimits& limits) : limits_(limits) {}
 
   bool null() { return put(nullptr) != nullptr; }
   bool boolean(bool value) { return put(value) != nullptr; }
@@ -108,8 +112,7 @@ class StrictDomBuilder {
 
   bool key(string_t& name) {
     if (open_.back().value->contains(name)) {
-      duplicate_ = member_path(open_.back().path, name);
-      return false;
+      return refuse(core::SpecError(member_path(open_.back().path, name), "duplicate field"));
     }
     key_ = std::move(name);
     return true;
@@ -122,7 +125,7 @@ class StrictDomBuilder {
   }
 
   Json& root() { return root_; }
-  const std::optional<std::string>& duplicate() const { return duplicate_; }
+  const std::optional<core::SpecError>& refusal() const { return refusal_; }
   std::size_t error_byte() const { return error_byte_; }
   const std::string& error_detail() const { return error_detail_; }
 
@@ -130,31 +133,69 @@ class StrictDomBuilder {
   struct Open {
     Json* value;
     std::string path;
+    std::string pattern;                        // the path with "[]" for indices
+    const ParseLimits::Array* limit = nullptr;  // an array's, when one applies
   };
 
-  // Places `value` in the innermost open container (or as the root); returns it.
+  bool refuse(core::SpecError error) {
+    refusal_ = std::move(error);
+    return false;
+  }
+
+  // The path of the value about to be placed.
+  std::string next_path() const {
+    if (open_.empty()) return "";
+    const Open& parent = open_.back();
+    return parent.value->is_array() ? element_path(parent.path, parent.value->size())
+                                    : member_path(parent.path, key_);
+  }
+
+  // Places `value` in the innermost open container (or as the root) and
+  // returns it; nullptr, with the refusal, when a limit does not allow it.
   Json* put(Json value) {
+    values_ += value.is_structured() ? ParseLimits::kContainerWeight : 1;
+    if (values_ > limits_.max_values) {
+      refuse(core::SpecError("",
+                             "holds more than " + std::to_string(limits_.max_values) +
+                                 " values (an array or object counting as " +
+                                 std::to_string(ParseLimits::kContainerWeight) + ")",
+                             core::SpecError::Kind::OverLimit));
+      return nullptr;
+    }
     if (open_.empty()) {
       root_ = std::move(value);
       return &root_;
     }
-    Json& parent = *open_.back().value;
-    if (parent.is_array()) {
-      parent.push_back(std::move(value));
-      return &parent.back();
+    Open& parent = open_.back();
+    if (parent.value->is_array()) {
+      if (parent.limit != nullptr && parent.value->size() >= parent.limit->max_elements) {
+        refuse(core::SpecError(parent.path, parent.limit->message, parent.limit->kind));
+        return nullptr;
+      }
+      parent.value->push_back(std::move(value));
+      return &parent.value->back();
     }
-    return &(parent[key_] = std::move(value));
+    return &((*parent.value)[key_] = std::move(value));
   }
 
   bool open(Json container) {
-    std::string path;
+    Open placed;
     if (!open_.empty()) {
       const Open& parent = open_.back();
-      path = parent.value->is_array() ? element_path(parent.path, parent.value->size())
-                                      : member_path(parent.path, key_);
+      placed.path = next_path();
+      if (!limits_.arrays.empty()) {
+        placed.pattern = parent.value->is_array() ? parent.pattern + "[]"
+                                                  : member_path(parent.pattern, key_);
+      }
     }
-    Json* placed = put(std::move(container));
-    open_.push_back(Open{placed, std::move(path)});
+    if (container.is_array()) {
+      for (const ParseLimits::Array& limit : limits_.arrays) {
+        if (limit.path == placed.pattern) placed.limit = &limit;
+      }
+    }
+    placed.value = put(std::move(container));
+    if (placed.value == nullptr) return false;
+    open_.push_back(std::move(placed));
     return true;
   }
 
@@ -163,10 +204,12 @@ class StrictDomBuilder {
     return true;
   }
 
+  const ParseLimits& limits_;
   Json root_;
   std::vector<Open> open_;  // innermost last; each lives inside the one before
   string_t key_;
-  std::optional<std::string> duplicate_;
+  std::size_t values_ = 0;
+  std::optional<core::SpecError> refusal_;
   std::size_t error_byte_ = 0;
   std::string error_detail_;
 };
@@ -219,11 +262,20 @@ ParseError::ParseError(std::size_t byte, std::size_t line, std::size_t column,
       column_(column),
       detail_(detail) {}
 
-Json parse_json(std::string_view text) {
+ParseLimits request_limits(std::size_t max_entries) {
+  constexpr std::size_t kDocumentValues = std::size_t{1} << 16;
+  constexpr std::size_t kValuesPerEntry = 12;
+  ParseLimits limits;
+  const std::size_t room = std::numeric_limits<std::size_t>::max() - kDocumentValues;
+  limits.max_values = kDocumentValues + std::min(max_entries, room / kValuesPerEntry) * kValuesPerEntry;
+  return limits;
+}
+
+Json parse_json(std::string_view text, const ParseLimits& limits) {
   check_depth(text);
-  StrictDomBuilder builder;
+  StrictDomBuilder builder(limits);
   if (Json::sax_parse(text, &builder)) return std::move(builder.root());
-  if (builder.duplicate()) throw core::SpecError(*builder.duplicate(), "duplicate field");
+  if (builder.refusal()) throw *builder.refusal();
   throw_parse_error(text, builder.error_byte(), builder.error_detail());
 }
 

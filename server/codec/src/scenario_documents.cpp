@@ -11,7 +11,8 @@
 namespace floatarm::server::codec {
 
 core::ScenarioSpec decode_scenario(std::string_view text) {
-  return scenario_from_json(parse_json(text));
+  // A job's body: no list of its own is long, so the document's room alone.
+  return scenario_from_json(parse_json(text, request_limits(0)));
 }
 
 std::string encode_scenario(const core::ScenarioSpec& spec) { return scenario_to_json(spec).dump(); }

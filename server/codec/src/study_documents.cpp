@@ -2,12 +2,16 @@
 #include "floatarm/server/codec/study_documents.hpp"
 
 #include "floatarm/server/codec/json_study.hpp"
+#include "floatarm/server/codec/json_sweep.hpp"
 #include "floatarm/server/codec/json_text.hpp"
 
 namespace floatarm::server::codec {
 
-study::StudySpec decode_study_submission(std::string_view text) {
-  return study_document_from_json(parse_json(text)).study;
+study::StudySpec decode_study_submission(std::string_view text, std::uint64_t max_points) {
+  ParseLimits limits = request_limits(static_cast<std::size_t>(max_points));
+  add_sweep_limits(limits, "training", max_points);
+  add_sweep_limits(limits, "validation", max_points);
+  return study_document_from_json(parse_json(text, limits)).study;
 }
 
 std::string encode_study(const study::StudySpec& study) { return study_to_json(study).dump(); }

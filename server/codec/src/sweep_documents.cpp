@@ -7,8 +7,10 @@
 
 namespace floatarm::server::codec {
 
-study::SweepSpec decode_sweep_submission(std::string_view text) {
-  return sweep_document_from_json(parse_json(text)).sweep;
+study::SweepSpec decode_sweep_submission(std::string_view text, std::uint64_t max_points) {
+  ParseLimits limits = request_limits(static_cast<std::size_t>(max_points));
+  add_sweep_limits(limits, "", max_points);
+  return sweep_document_from_json(parse_json(text, limits)).sweep;
 }
 
 std::string encode_sweep(const study::SweepSpec& sweep) { return sweep_to_json(sweep).dump(); }

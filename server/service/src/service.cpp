@@ -106,7 +106,9 @@ codec::Submitted Service::submit_job(std::string_view body) {
 }
 
 codec::Submitted Service::submit_sweep(std::string_view body) {
-  const study::SweepSpec spec = decode_body(body, codec::decode_sweep_submission);
+  const study::SweepSpec spec = decode_body(body, [&](std::string_view text) {
+    return codec::decode_sweep_submission(text, limits_.max_sweep_points);
+  });
   // Counted before the grid expands its axes (decoding validated the spec).
   check_points(study::point_count(spec), limits_.max_sweep_points, "axes");
   const study::SweepGrid grid = grid_of(spec);
@@ -120,7 +122,9 @@ codec::Submitted Service::submit_sweep(std::string_view body) {
 }
 
 codec::Submitted Service::submit_study(std::string_view body) {
-  const study::StudySpec spec = decode_body(body, codec::decode_study_submission);
+  const study::StudySpec spec = decode_body(body, [&](std::string_view text) {
+    return codec::decode_study_submission(text, limits_.max_sweep_points);
+  });
   check_points(study::point_count(spec.training), limits_.max_sweep_points, "training.axes");
   grid_of(spec.training, "training");
   if (spec.validation) {

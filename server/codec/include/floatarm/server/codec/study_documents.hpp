@@ -3,6 +3,7 @@
 // keeps, for callers that see no JSON library (the service). Decoders throw
 // ParseError or core::SpecError naming the field.
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,8 +16,10 @@
 namespace floatarm::server::codec {
 
 // A study document as `floatarm study` reads it (its "threads" is the CLI's
-// and is not kept).
-study::StudySpec decode_study_submission(std::string_view text);
+// and is not kept), submitted to a server that runs at most `max_points`
+// points per sweep: its sweeps' lists are held to that while the text is
+// parsed (as decode_sweep_submission's).
+study::StudySpec decode_study_submission(std::string_view text, std::uint64_t max_points);
 // The stored form: every field written out, and read back.
 std::string encode_study(const study::StudySpec& study);
 study::StudySpec decode_study(std::string_view text);

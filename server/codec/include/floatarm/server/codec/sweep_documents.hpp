@@ -4,6 +4,7 @@
 // core::SpecError (naming the field; kind OverLimit for a sweep over its own
 // max_points).
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -15,8 +16,11 @@
 namespace floatarm::server::codec {
 
 // A sweep document as `floatarm sweep` reads it (docs/sweep-format.md; its
-// "threads" is the CLI's and is not kept).
-study::SweepSpec decode_sweep_submission(std::string_view text);
+// "threads" is the CLI's and is not kept), submitted to a server that runs at
+// most `max_points` points per sweep: an axis's list longer than that is
+// refused while the text is parsed (OverLimit, naming the list), and the
+// document may hold request_limits(max_points) values at most.
+study::SweepSpec decode_sweep_submission(std::string_view text, std::uint64_t max_points);
 // The stored form: every field written out, and read back.
 std::string encode_sweep(const study::SweepSpec& sweep);
 study::SweepSpec decode_sweep(std::string_view text);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "floatarm/server/codec/json.hpp"
+#include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/study/sweep_spec.hpp"
 #include "floatarm/study/values.hpp"
 
@@ -33,6 +34,13 @@ Json sweep_to_json(const study::SweepSpec& sweep);
 // The sweep plus "threads".
 SweepDocument sweep_document_from_json(const Json& document);
 Json sweep_document_to_json(const SweepDocument& document);
+
+// Adds to `limits` the lists of the sweep at `prefix` ("", "training"): each
+// axis's list (mass_ratios, targets, targets.x_m / y_m, schedules, a field's
+// values) at most `max_points` long (an axis's every entry is at least one
+// point: a longer list is a sweep over the limit, refused with 413 naming the
+// list), and each listed target [x, y] or [x, y, z].
+void add_sweep_limits(ParseLimits& limits, const std::string& prefix, std::uint64_t max_points);
 
 // A non-negative integer no larger than `max` (2.0 is not an integer).
 std::uint64_t read_unsigned(const Json& value, const std::string& path,
