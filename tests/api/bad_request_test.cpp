@@ -33,13 +33,11 @@ TEST_F(BadRequests, MalformedBodiesAre400) {
     expect_null_field(truncated, path);
     expect(http.post(path, std::string("")), 400, std::nullopt, std::string("empty body to ") + path);
   }
-  // JSON has no NaN or Infinity literals, and 1e999 overflows a double: not JSON.
+  // JSON has no NaN or Infinity literals: not JSON (1e999 is JSON, a 422 below).
   expect(http.post("/api/v1/jobs", std::string(R"({"movement_time_s": NaN})")), 400, std::nullopt,
          "NaN literal");
   expect(http.post("/api/v1/jobs", std::string(R"({"movement_time_s": Infinity})")), 400,
          std::nullopt, "Infinity literal");
-  expect(http.post("/api/v1/jobs", std::string(R"({"movement_time_s": 1e999})")), 400,
-         std::nullopt, "1e999");
   expect(http.post("/api/v1/jobs", std::string("{\"a\": 1} trailing")), 400, std::nullopt,
          "trailing text");
   // Nothing was queued by any of them.
@@ -63,6 +61,9 @@ TEST_F(BadRequests, InvalidValuesAre422WithTheCodecsFieldPath) {
       // JSON that decodes to something invalid: the string "NaN" is not a number.
       {"/api/v1/jobs", R"({"movement_time_s": "NaN"})", "movement_time_s"},
       {"/api/v1/jobs", R"({"movement_time_s": -1})", "movement_time_s"},
+      // A number beyond a double's range names its field (issue 12, item 10).
+      {"/api/v1/jobs", R"({"movement_time_s": 1e999})", "movement_time_s"},
+      {"/api/v1/jobs", R"({"movement_time_s\u0000x": 5})", "movement_time_s\\u0000x"},
       {"/api/v1/jobs", R"({"controller": {"omega_n": 0}})", "controller.omega_n"},
       // Negative masses.
       {"/api/v1/jobs", R"({"model": {"links": [{"body": {"mass_kg": -1}}]}})",

@@ -113,6 +113,11 @@ TEST(JsonReader, Integers) {
             "is out of the integer range");
   EXPECT_EQ(error_of([] { read_integer(Json("2"), "n"); }).message(),
             "must be an integer, not a string");
+  EXPECT_EQ(error_of([] { read_integer(Json(1.5), "n"); }).message(), "must be an integer, not 1.5");
+  EXPECT_EQ(error_of([] { read_integer(Json(1e300), "n"); }).message(),
+            "must be an integer, not 1e+300");
+  EXPECT_EQ(error_of([] { read_integer(Json(1e3), "n"); }).message(),
+            "must be an integer written without a decimal point or exponent (1000)");
 }
 
 TEST(JsonReader, VectorsCheckSizeAndElements) {

@@ -48,11 +48,22 @@ TEST(JsonText, PositionCountsLines) {
   EXPECT_EQ(e.byte(), 20u);
 }
 
-TEST(JsonText, OverflowingNumberIsMalformed) {
-  const ParseError e = parse_error_of(R"({"a": [1, 1e999]})");
-  EXPECT_EQ(e.line(), 1u);
-  EXPECT_GT(e.byte(), 10u);
-  EXPECT_NE(e.detail().find("overflow"), std::string::npos) << e.detail();
+// JSON allows 1e999; a double does not hold it: the user's value, named by its
+// path (issue 12, item 10), not a position in text that is valid JSON.
+TEST(JsonText, OverflowingNumberNamesItsField) {
+  try {
+    parse_json(R"({"a": [1, 1e999], "b": 2})");
+    FAIL() << "1e999 accepted";
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "a[1]");
+    EXPECT_EQ(e.message(), "must be a finite number (1e999 is beyond a double's range)");
+  }
+  try {
+    parse_json(R"({"a": {"b\u0000": -1e400}})");
+    FAIL() << "-1e400 accepted";
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "a.b\\u0000");
+  }
 }
 
 TEST(JsonText, DuplicateMemberWithAControlCharacterIsNamedWhole) {

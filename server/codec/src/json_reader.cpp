@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+
+#include "floatarm/server/codec/csv.hpp"
 
 namespace floatarm::server::codec {
 namespace {
@@ -39,6 +42,16 @@ std::string describe(const Json& value) {
 }
 
 }  // namespace
+
+void refuse_float_as_integer(const Json& value, const std::string& path) {
+  const double x = value.get<double>();
+  constexpr double kInt64 = 9223372036854775808.0;  // 2^63
+  if (x == std::trunc(x) && std::abs(x) < kInt64) {
+    throw SpecError(path, "must be an integer written without a decimal point or exponent (" +
+                              std::to_string(static_cast<std::int64_t>(x)) + ")");
+  }
+  throw SpecError(path, "must be an integer, not " + format_number(x));
+}
 
 std::string escape_control(std::string_view text) {
   std::string out;
@@ -149,8 +162,7 @@ double read_number(const Json& value, const std::string& path) {
 }
 
 int read_integer(const Json& value, const std::string& path) {
-  if (value.is_number_float())
-    throw SpecError(path, "must be an integer (write it without a decimal point)");
+  if (value.is_number_float()) refuse_float_as_integer(value, path);
   if (!value.is_number_integer()) wrong_type(value, path, "an integer");
   const bool fits = value.is_number_unsigned()
                         ? value.get<std::uint64_t>() <= std::numeric_limits<int>::max()

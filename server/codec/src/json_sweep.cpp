@@ -167,7 +167,7 @@ std::uint64_t read_unsigned(const Json& value, const std::string& path, std::uin
     throw core::SpecError(path, "must be at most " + std::to_string(max));
   }
   if (value.is_number_integer()) throw core::SpecError(path, "must be >= 0");
-  if (value.is_number_float()) throw core::SpecError(path, "must be an integer (write 2, not 2.0)");
+  if (value.is_number_float()) refuse_float_as_integer(value, path);
   throw core::SpecError(path, "must be a non-negative integer");
 }
 

@@ -84,9 +84,9 @@ void check_depth(std::string_view text) {
 }
 
 // Builds the document (a SAX consumer, so the byte position of every error is
-// known) and refuses, by a SpecError naming the path, a duplicate member and
-// a value over the limits, before it is placed: what is built never exceeds
-// them.
+// known) and refuses, by a SpecError naming the path, a duplicate member, a
+// number beyond a double's range and a value over the limits, before it is
+// placed: what is built never exceeds them.
 class StrictDomBuilder {
  public:
   using number_integer_t = Json::number_integer_t;
@@ -118,7 +118,14 @@ class StrictDomBuilder {
     return true;
   }
 
-  bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& e) {
+  bool parse_error(std::size_t byte, const std::string& token,
+                   const nlohmann::detail::exception& e) {
+    // 406: a number literal beyond a double's range, a value the user gave.
+    if (e.id == 406) {
+      return refuse(core::SpecError(next_path(), "must be a finite number (" +
+                                                     escape_control(token) +
+                                                     " is beyond a double's range)"));
+    }
     error_byte_ = byte;
     error_detail_ = strip_prefix(e.what());
     return false;

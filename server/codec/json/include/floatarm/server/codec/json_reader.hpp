@@ -79,6 +79,9 @@ class ObjectReader {
 double read_number(const Json& value, const std::string& path);
 // An integer in [INT_MIN, INT_MAX] (2.0 is not an integer; write 2).
 int read_integer(const Json& value, const std::string& path);
+// Throws SpecError(path, ...) for a float where an integer is wanted, saying
+// how to write it (2.0 -> 2) or that it is none (1.5, 1e300).
+[[noreturn]] void refuse_float_as_integer(const Json& value, const std::string& path);
 std::string read_string(const Json& value, const std::string& path);
 // An array; throws "must be an array".
 const Json& read_array(const Json& value, const std::string& path);

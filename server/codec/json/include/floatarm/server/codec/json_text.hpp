@@ -1,8 +1,8 @@
 #pragma once
-// JSON text <-> Json values. Strict parsing: malformed text and numbers that overflow a
-// double are reported with their byte position; a member that appears twice in
-// one object is a SpecError naming its path (JSON parsers differ on which copy
-// wins, so neither is taken).
+// JSON text <-> Json values. Strict parsing: malformed text is reported with
+// its byte position; a number that overflows a double (1e400: JSON has no
+// Infinity) and a member that appears twice in one object (JSON parsers differ
+// on which copy wins, so neither is taken) are SpecErrors naming their path.
 // Nesting deeper than 128 levels is refused before anything is built, so no
 // input can exhaust the stack; ParseLimits bound what a document may hold.
 
@@ -49,7 +49,8 @@ struct ParseLimits {
 ParseLimits request_limits(std::size_t max_entries);
 
 // Throws ParseError for malformed text and core::SpecError for a duplicate
-// member or a value over `limits`.
+// member, a number beyond a double's range (1e400, naming its field) or a
+// value over `limits`.
 Json parse_json(std::string_view text, const ParseLimits& limits = {});
 
 // Indented text (2 spaces) with a final newline; arrays of numbers on one
