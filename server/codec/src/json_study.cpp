@@ -31,11 +31,35 @@ study::Algorithm read_algorithm(const Json& value, const std::string& path) {
                 escape_control(name) + "\")");
 }
 
+// A finite number >= 0; absent leaves `out`.
+void read_nonnegative(ObjectReader& reader, std::string_view key, double& out) {
+  if (reader.read_number(key, out) && !(out >= 0.0)) {
+    throw core::SpecError(reader.path_of(key), "must be a finite number >= 0");
+  }
+}
+
+// The stopping criteria are checked here, under the document's names
+// (maxeval, not study's max_evaluations; an optimizer's own members, not
+// `stopping`), so study::validate, the backstop, finds nothing to name.
 void read_stopping_members(ObjectReader& reader, study::StoppingCriteria& stopping) {
-  reader.read_integer("maxeval", stopping.max_evaluations);
-  reader.read_number("maxtime_s", stopping.max_time_s);
-  reader.read_number("ftol_rel", stopping.ftol_rel);
-  reader.read_number("xtol_rel", stopping.xtol_rel);
+  if (const Json* m = reader.get("maxeval")) {
+    stopping.max_evaluations =
+        static_cast<int>(read_unsigned(*m, reader.path_of("maxeval"), kMaxEvaluations));
+  }
+  read_nonnegative(reader, "maxtime_s", stopping.max_time_s);
+  read_nonnegative(reader, "ftol_rel", stopping.ftol_rel);
+  read_nonnegative(reader, "xtol_rel", stopping.xtol_rel);
+}
+
+// study::validate's rule for one set of criteria: a budget (maxeval or
+// maxtime_s) where the search would not stop by itself, else any criterion.
+void check_stopping(const study::StoppingCriteria& s, const std::string& path, bool needs_budget) {
+  if (needs_budget && s.max_evaluations == 0 && s.max_time_s == 0.0) {
+    throw core::SpecError(path, "needs maxeval or maxtime_s > 0 (a global search never stops by itself)");
+  }
+  if (s.max_evaluations == 0 && s.max_time_s == 0.0 && s.ftol_rel == 0.0 && s.xtol_rel == 0.0) {
+    throw core::SpecError(path, "needs at least one of maxeval, maxtime_s, ftol_rel and xtol_rel > 0");
+  }
 }
 
 void write_stopping_members(Json& out, const study::StoppingCriteria& stopping) {
@@ -73,16 +97,38 @@ study::Coefficient coefficient_named(const std::string& name, const std::string&
                 escape_control(name) + "\")");
 }
 
-void read_study_members(ObjectReader& reader, study::StudySpec& spec) {
+// Returns whether the coefficients were given by name ({"a0": {...}}).
+bool read_study_members(ObjectReader& reader, study::StudySpec& spec) {
   spec.training = sweep_from_json(reader.require("training"), reader.path_of("training"));
   if (const Json* v = reader.get("validation")) {
     spec.validation = sweep_from_json(*v, reader.path_of("validation"));
   }
-  if (const Json* c = reader.get("coefficients")) {
-    spec.coefficients = coefficient_specs_from_json(*c, reader.path_of("coefficients"));
-  }
+  const Json* c = reader.get("coefficients");
+  if (c != nullptr) spec.coefficients = coefficient_specs_from_json(*c, reader.path_of("coefficients"));
   if (const Json* o = reader.get("objective")) spec.objective = objective_from_json(*o, reader.path_of("objective"));
   if (const Json* o = reader.get("optimizer")) spec.optimizer = optimizer_from_json(*o, reader.path_of("optimizer"));
+  return c != nullptr && c->is_object();
+}
+
+// study::validate names a coefficient by its index in the list it is given
+// (`coefficients[0].upper`); a document that gave them by name is told the
+// name it wrote (`coefficients.a0.upper`), the list being in its order.
+void validate_study(const study::StudySpec& spec, bool coefficients_by_name) {
+  try {
+    study::validate(spec);
+  } catch (const core::SpecError& e) {
+    if (!coefficients_by_name) throw;
+    for (std::size_t i = 0; i < spec.coefficients.size(); ++i) {
+      const std::string indexed = element_path("coefficients", i);
+      if (e.field() == indexed || e.field().starts_with(indexed + ".")) {
+        throw core::SpecError(
+            member_path("coefficients", study::to_string(spec.coefficients[i].name)) +
+                e.field().substr(indexed.size()),
+            e.message(), e.kind());
+      }
+    }
+    throw;
+  }
 }
 
 Json report_to_json(const std::optional<study::ObjectiveReport>& report) {
@@ -122,6 +168,11 @@ study::OptimizerSpec optimizer_from_json(const Json& value, const std::string& p
   }
   reader.read_number("failed_objective", spec.failed_objective);
   reader.finish();
+  check_stopping(spec.stopping, path, true);
+  if (spec.algorithm == study::Algorithm::Mlsl) {
+    check_stopping(spec.local_stopping, reader.path_of("local_stopping"), false);
+  }
+  if (spec.polish) check_stopping(spec.polish_stopping, reader.path_of("polish_stopping"), true);
   return spec;
 }
 
@@ -213,9 +264,9 @@ Json coefficient_specs_to_json(const std::vector<study::CoefficientSpec>& specs)
 study::StudySpec study_from_json(const Json& value) {
   study::StudySpec spec;
   ObjectReader reader(value, "");
-  read_study_members(reader, spec);
+  const bool by_name = read_study_members(reader, spec);
   reader.finish();
-  study::validate(spec);
+  validate_study(spec, by_name);
   return spec;
 }
 
@@ -232,13 +283,33 @@ Json study_to_json(const study::StudySpec& spec) {
 StudyDocument study_document_from_json(const Json& value) {
   StudyDocument document;
   ObjectReader reader(value, "");
-  read_study_members(reader, document.study);
+  const bool by_name = read_study_members(reader, document.study);
   if (const Json* t = reader.get("threads")) {
     document.threads = static_cast<unsigned>(read_unsigned(*t, "threads", 4096));
   }
   reader.finish();
-  study::validate(document.study);
+  validate_study(document.study, by_name);
   return document;
+}
+
+void check_evaluation_budget(const study::StudySpec& spec, std::uint64_t max_points) {
+  const std::uint64_t points = study::point_count(spec.training);
+  const study::OptimizerSpec& o = spec.optimizer;
+  const auto main = static_cast<std::uint64_t>(o.stopping.max_evaluations);
+  const auto polish = o.polish ? static_cast<std::uint64_t>(o.polish_stopping.max_evaluations) : 0;
+  if (points > max_points) return;  // the sweep itself is over the limit: the service says so
+  const auto over = [&](std::uint64_t evaluations, const std::string& field, const std::string& what) {
+    if (evaluations <= max_points / points) return;  // evaluations * points <= max_points
+    throw core::SpecError(field,
+                          what + " evaluations of " + std::to_string(points) + " training points are " +
+                              std::to_string(evaluations * points) + " points, more than the server's " +
+                              std::to_string(max_points) + " points per submission; at most " +
+                              std::to_string(max_points / points) + " evaluations",
+                          core::SpecError::Kind::OverLimit);
+  };
+  over(main, "optimizer.maxeval", std::to_string(main));
+  over(main + polish, "optimizer.polish_stopping.maxeval",
+       std::to_string(main) + " + " + std::to_string(polish) + " (polish)");
 }
 
 Json study_document_to_json(const StudyDocument& document) {

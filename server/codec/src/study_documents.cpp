@@ -11,7 +11,9 @@ study::StudySpec decode_study_submission(std::string_view text, std::uint64_t ma
   ParseLimits limits = request_limits(static_cast<std::size_t>(max_points));
   add_sweep_limits(limits, "training", max_points);
   add_sweep_limits(limits, "validation", max_points);
-  return study_document_from_json(parse_json(text, limits)).study;
+  study::StudySpec study = study_document_from_json(parse_json(text, limits)).study;
+  check_evaluation_budget(study, max_points);
+  return study;
 }
 
 std::string encode_study(const study::StudySpec& study) { return study_to_json(study).dump(); }

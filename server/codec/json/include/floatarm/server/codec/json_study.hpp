@@ -10,10 +10,16 @@
 //                  "seed", "population", "failed_objective"}}
 // Absent members take the structs' defaults. Unknown fields are rejected and
 // every error names its full path (`optimizer.algorithm`, `training.axes`).
+#include <cstdint>
+
 #include "floatarm/server/codec/json.hpp"
 #include "floatarm/study/study.hpp"
 
 namespace floatarm::server::codec {
+
+// The most evaluations a stopping criterion's maxeval may ask for (main,
+// local_stopping and polish_stopping alike; docs/study.md).
+inline constexpr int kMaxEvaluations = 100000;
 
 // A study document as `floatarm study` reads it: the study plus "threads"
 // (sweep workers per evaluation, 0 = one per core).
@@ -27,6 +33,11 @@ study::StudySpec study_from_json(const Json& study);
 Json study_to_json(const study::StudySpec& study);
 
 StudyDocument study_document_from_json(const Json& document);
+
+// A server runs at most `max_points` points per submission: the evaluations
+// maxeval (plus polish_stopping's) asks for, each a run of the training
+// sweep, must stay within them. Throws SpecError(optimizer.maxeval, OverLimit).
+void check_evaluation_budget(const study::StudySpec& study, std::uint64_t max_points);
 Json study_document_to_json(const StudyDocument& document);
 
 study::OptimizerSpec optimizer_from_json(const Json& optimizer, const std::string& path = "optimizer");
