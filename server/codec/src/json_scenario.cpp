@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "floatarm/server/codec/csv.hpp"
 #include "floatarm/server/codec/json_integrator.hpp"
 #include "floatarm/server/codec/json_model.hpp"
 #include "floatarm/server/codec/json_reader.hpp"
@@ -90,6 +91,35 @@ void read_ik(const Json& value, core::IkOptions& ik) {
   in.finish();
 }
 
+// core::validate_scenario's limit on a movement (core/src/scenario.cpp).
+constexpr double kMaxControlPeriods = 1e7;
+
+// core::validate_scenario's limits between a movement and the control period
+// name control_period_s (it cannot know which the user wrote); checked here
+// first, naming `movement`, unless only control_period_s was written.
+void check_control_periods(double movement_s, const std::string& movement, bool wrote_movement,
+                           double period_s, bool wrote_period, bool one_period_at_least) {
+  if (!(std::isfinite(movement_s) && movement_s > 0.0 && std::isfinite(period_s) && period_s > 0.0)) {
+    return;  // core names the value that is not a positive number
+  }
+  const bool blame_period = wrote_period && !wrote_movement;
+  const std::string most = format_number(kMaxControlPeriods);
+  if (movement_s / period_s > kMaxControlPeriods) {
+    if (blame_period) {
+      throw SpecError("control_period_s",
+                      "must be at least " + movement + " / " + most + " (" +
+                          format_number(movement_s / kMaxControlPeriods) +
+                          " s): a movement is at most " + most + " control periods");
+    }
+    throw SpecError(movement, "must be at most " + most + " control periods (" +
+                                  format_number(period_s * kMaxControlPeriods) +
+                                  " s at control_period_s " + format_number(period_s) + " s)");
+  }
+  if (one_period_at_least && period_s > movement_s && !blame_period) {
+    throw SpecError(movement, "must be at least control_period_s (" + format_number(period_s) + " s)");
+  }
+}
+
 const char* ik_method_name(core::IkMethod method) {
   switch (method) {
     case core::IkMethod::Automatic: return "automatic";
@@ -144,6 +174,13 @@ core::ScenarioSpec scenario_from_json(const Json& value) {
     r.finish();
   }
   in.finish();
+  const bool wrote_period = in.has("control_period_s");
+  check_control_periods(spec.movement_time_s, "movement_time_s", in.has("movement_time_s"),
+                        spec.control_period_s, wrote_period, true);
+  const Json* servoing = in.get("servoing");
+  check_control_periods(spec.servoing.movement_time_s, "servoing.movement_time_s",
+                        servoing != nullptr && servoing->contains("movement_time_s"),
+                        spec.control_period_s, wrote_period, false);
   core::validate_scenario(spec);
   return spec;
 }
