@@ -161,12 +161,16 @@ void add_sweep_limits(ParseLimits& limits, const std::string& prefix, std::uint6
 }
 
 std::uint64_t read_unsigned(const Json& value, const std::string& path, std::uint64_t max) {
-  if (value.is_number_unsigned()) {
+  // The parser gives a literal >= 0 as unsigned; a document built in code
+  // (an encoded spec read back as a Json) holds a signed integer.
+  if (value.is_number_integer()) {
+    if (!value.is_number_unsigned() && value.get<std::int64_t>() < 0) {
+      throw core::SpecError(path, "must be >= 0");
+    }
     const auto n = value.get<std::uint64_t>();
     if (n <= max) return n;
     throw core::SpecError(path, "must be at most " + std::to_string(max));
   }
-  if (value.is_number_integer()) throw core::SpecError(path, "must be >= 0");
   if (value.is_number_float()) refuse_float_as_integer(value, path);
   throw core::SpecError(path, "must be a non-negative integer");
 }
