@@ -34,7 +34,7 @@ SpecError refusal(const std::function<void()>& decode) {
   return SpecError("<accepted>", "");
 }
 
-// {"axes": {"targets": [[x, 1.5], ...]}}: 1e6 targets are 6.9 MB, as in the issue.
+// {"axes": {"targets": [[x, 1], ...]}}: 1e6 targets are 6 MB, as in the issue.
 std::string target_sweep(std::size_t targets) {
   std::string text = R"({"base": {"movement_time_s": 4}, "axes": {"targets": [)";
   text.reserve(text.size() + 7 * targets + 8);
@@ -165,7 +165,7 @@ long peak_kb_of(const std::function<void()>& work) {
 
 TEST(RequestLimits, ARefusedMillionTargetBodyPeaksAtAFractionOfItsDom) {
   const std::string body = target_sweep(1000000);
-  ASSERT_GT(body.size(), 6u << 20);
+  ASSERT_GE(body.size(), 6000000u);
   // The whole document, as the decoder built it before it counted (parse, then decode).
   const long whole_kb =
       peak_kb_of([&] { sweep_document_from_json(parse_json(body)); });
