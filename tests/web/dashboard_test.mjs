@@ -406,10 +406,11 @@ describe('dashboard', () => {
   });
 
   // a study that would run for an hour: a global search with no tolerance
+  // (maxeval x 6 training points within the server's 100 000 points)
   const longStudy = {
     training: { base: {}, axes: { targets: { x_m: [-1, 0, 1], y_m: [1, 2], z_m: 0 } } },
     coefficients: { a0: {}, a1: {} },
-    optimizer: { algorithm: 'DIRECT_L', maxeval: 100000, xtol_rel: 0, ftol_rel: 0 },
+    optimizer: { algorithm: 'DIRECT_L', maxeval: 10000, xtol_rel: 0, ftol_rel: 0 },
   };
 
   test('a running study stops with its stop button, keeping the best so far', async () => {
