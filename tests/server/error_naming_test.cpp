@@ -9,6 +9,9 @@
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/server/codec/heuristics_documents.hpp"
+#include "floatarm/server/codec/json_dynamics.hpp"
+#include "floatarm/server/codec/json_open_loop.hpp"
+#include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/server/codec/study_documents.hpp"
 #include "floatarm/server/codec/sweep_documents.hpp"
@@ -216,6 +219,26 @@ TEST(ErrorNaming, WrongTypesNameTheirField) {
   EXPECT_EQ(study(study_with(R"({"algorithm": 3})")).field(), "optimizer.algorithm");
   EXPECT_EQ(study(study_with(R"([])")).field(), "optimizer");
   EXPECT_EQ(refusal([] { decode_heuristics_request(R"({"points": {}})", 10); }).field(), "points");
+}
+
+// The CLI's inputs (floatarm dynamics, floatarm simulate): the same readers.
+TEST(ErrorNaming, DynamicsAndOpenLoopInputsNameTheirFields) {
+  const auto open_loop = [](const std::string& text) {
+    return refusal([&] { open_loop_input_from_json(parse_json(text)); });
+  };
+  const auto dynamics = [](const std::string& text) {
+    return refusal([&] { dynamics_input_from_json(parse_json(text)); });
+  };
+  EXPECT_EQ(open_loop(R"({"model": {}, "duration_s": 1e400})").field(), "duration_s");
+  EXPECT_EQ(open_loop(R"({"model": {}, "sample_every": 1.5})").field(), "sample_every");
+  EXPECT_EQ(open_loop(R"({"model": {}, "sample_every": 1e300})").field(), "sample_every");
+  EXPECT_EQ(open_loop(R"({"model": {}, "torque_profile": [{"time_s": 0, "torque\u0000": [0, 0]}]})").field(),
+            "torque_profile[0].torque\\u0000");
+  EXPECT_EQ(open_loop(R"({"model": {}, "integrator": {"substeps": 2.5}})").field(), "integrator.substeps");
+  EXPECT_EQ(open_loop(R"({"model": {"bogus": 1}})").field(), "model.bogus");
+  EXPECT_EQ(dynamics(R"({"model": {}, "states": [{"bogus": 1}]})").field(), "states[0].bogus");
+  EXPECT_EQ(dynamics(R"({"model": {}, "states": [{"q": [0, 1e999]}]})").field(), "states[0].q[1]");
+  EXPECT_EQ(dynamics(R"({"model": {}, "states": {}})").field(), "states");
 }
 
 }  // namespace
