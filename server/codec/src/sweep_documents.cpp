@@ -1,6 +1,9 @@
 // Sweeps and their points as text and rows (sweep_documents.hpp).
 #include "floatarm/server/codec/sweep_documents.hpp"
 
+#include <optional>
+#include <utility>
+
 #include "floatarm/server/codec/json_sweep.hpp"
 #include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/server/codec/scenario_documents.hpp"
@@ -8,9 +11,14 @@
 namespace floatarm::server::codec {
 
 study::SweepSpec decode_sweep_submission(std::string_view text, std::uint64_t max_points) {
-  ParseLimits limits = request_limits(static_cast<std::size_t>(max_points));
-  add_sweep_limits(limits, "", max_points);
-  return sweep_document_from_json(parse_json(text, limits)).sweep;
+  // Built once per thread and limit, not per request (a submission's decode
+  // is a few microseconds; the limits' strings were a tenth of it).
+  thread_local std::optional<std::pair<std::uint64_t, ParseLimits>> limits;
+  if (!limits || limits->first != max_points) {
+    limits.emplace(max_points, request_limits(static_cast<std::size_t>(max_points)));
+    add_sweep_limits(limits->second, "", max_points);
+  }
+  return sweep_document_from_json(parse_json(text, limits->second)).sweep;
 }
 
 std::string encode_sweep(const study::SweepSpec& sweep) { return sweep_to_json(sweep).dump(); }
