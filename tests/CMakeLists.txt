@@ -50,19 +50,31 @@ target_link_libraries(floatarm_http_tests PRIVATE floatarm_http GTest::gtest_mai
 gtest_discover_tests(floatarm_http_tests DISCOVERY_TIMEOUT 60)
 
 # The HTTP API against a real `floatarm serve` process on an ephemeral port.
+# The slow-client tests (hundreds of connections held while latencies are
+# bounded) are a program of their own whose tests run alone: under `ctest -j`
+# another test's server on the same cores would be measured with them.
 file(GLOB FLOATARM_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.cpp)
+set(FLOATARM_API_LOAD_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/api/slow_clients_test.cpp)
+list(REMOVE_ITEM FLOATARM_API_TESTS ${FLOATARM_API_LOAD_TESTS})
 if(FLOATARM_API_TESTS)
-  add_executable(floatarm_api_tests ${FLOATARM_API_TESTS})
   # SQLite: the durability tests read which points a stopped server holds from its file.
   find_package(SQLite3 REQUIRED)
-  target_link_libraries(floatarm_api_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-    SQLite::SQLite3 Threads::Threads GTest::gtest_main)
-  target_include_directories(floatarm_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_compile_definitions(floatarm_api_tests PRIVATE
-    FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
-    FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  add_dependencies(floatarm_api_tests floatarm)
+  foreach(program floatarm_api_tests floatarm_api_load_tests)
+    if(program STREQUAL "floatarm_api_tests")
+      add_executable(${program} ${FLOATARM_API_TESTS})
+    else()
+      add_executable(${program} ${FLOATARM_API_LOAD_TESTS})
+    endif()
+    target_link_libraries(${program} PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+      SQLite::SQLite3 Threads::Threads GTest::gtest_main)
+    target_include_directories(${program} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_compile_definitions(${program} PRIVATE
+      FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
+      FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+    add_dependencies(${program} floatarm)
+  endforeach()
   gtest_discover_tests(floatarm_api_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(floatarm_api_load_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
 
 if(FLOATARM_WITH_MUJOCO)
