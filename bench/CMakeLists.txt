@@ -3,7 +3,7 @@ foreach(source ${FLOATARM_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE floatarm_core floatarm_study floatarm_http benchmark::benchmark)
-  if(name STREQUAL "api_bench")  # starts the built `floatarm serve`
+  if(name MATCHES "^(api|abuse)_bench$")  # starts the built `floatarm serve`
     target_compile_definitions(${name} PRIVATE FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>")
     add_dependencies(${name} floatarm)
   endif()
