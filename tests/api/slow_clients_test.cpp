@@ -21,8 +21,8 @@ namespace {
 class SlowClients : public RawApiTest {
  protected:
   void SetUp() override {
-    // 600 sockets here and as many in the server (which inherits the limit).
-    ASSERT_GE(raise_open_file_limit(), 1400u) << "the test needs 1400 open files";
+    // About 600 sockets here and as many in the server (which inherits the limit).
+    ASSERT_GE(raise_open_file_limit(), 800u) << "the test holds about 600 sockets, and so does the server";
   }
 };
 
