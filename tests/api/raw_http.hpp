@@ -297,8 +297,8 @@ class RawConnection {
       }
     }
     const std::string length = response.header("Content-Length");
-    const bool bodiless = response.status / 100 == 1 || response.status == 204 ||
-                          response.status == 304 || last_method_was_head_;
+    // (No HEAD requests here: their responses would be bodiless too.)
+    const bool bodiless = response.status / 100 == 1 || response.status == 204 || response.status == 304;
     if (!length.empty() || bodiless) {
       const std::size_t size = bodiless ? 0 : std::strtoull(length.c_str(), nullptr, 10);
       if (buffer_.size() < body_start + size) return std::nullopt;
@@ -316,7 +316,6 @@ class RawConnection {
   int fd_ = -1;
   std::string buffer_;
   bool eof_ = false;
-  bool last_method_was_head_ = false;
   std::string parse_error_;
 };
 
