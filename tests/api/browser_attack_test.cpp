@@ -64,19 +64,29 @@ TEST_F(BrowserAttacks, LoopbackNamesAndIpLiteralsAreAllowedHosts) {
   EXPECT_EQ(post.response->status, 202) << "POST with Host: localhost:PORT: " << post.describe();
 }
 
-TEST_F(BrowserAttacks, AllowedHostOptionAllowsThoseNames) {
-  start_server(ServerOptions::with({"--allowed-host", "floatarm.lab", "--allowed-host", "arms.lab.example"}));
+TEST_F(BrowserAttacks, AllowedHostOptionAllowsThatName) {
+  start_server(ServerOptions::with({"--allowed-host", "floatarm.lab"}));
   for (const std::string& host :
-       {"floatarm.lab:" + port_text(), std::string("floatarm.lab"), "arms.lab.example:" + port_text(),
-        "127.0.0.1:" + port_text()}) {
+       {"floatarm.lab:" + port_text(), std::string("floatarm.lab"), "127.0.0.1:" + port_text()}) {
     const RawRead read = get_with_host(host);
     ASSERT_TRUE(read.response) << "Host: " << host << ": " << read.describe();
     EXPECT_EQ(read.response->status, 200) << "Host: " << host << ": " << read.describe();
   }
-  // Only those names: not a name under them, not another one.
+  // Only that name: not a name under it, not another one.
   for (const std::string& host : {"evil.floatarm.lab:" + port_text(), "evil.example.com:" + port_text()}) {
     EXPECT_TRUE(is_raw_error(get_with_host(host), 403, std::nullopt)) << "Host: " << host;
   }
+}
+
+// The brief's "--allowed-host NAME (repeatable)": each occurrence adds a name.
+TEST_F(BrowserAttacks, AllowedHostOptionIsRepeatable) {
+  start_server(ServerOptions::with({"--allowed-host", "floatarm.lab", "--allowed-host", "arms.lab.example"}));
+  for (const std::string& host : {"floatarm.lab:" + port_text(), "arms.lab.example:" + port_text()}) {
+    const RawRead read = get_with_host(host);
+    ASSERT_TRUE(read.response) << "Host: " << host << ": " << read.describe();
+    EXPECT_EQ(read.response->status, 200) << "Host: " << host << ": " << read.describe();
+  }
+  EXPECT_TRUE(is_raw_error(get_with_host("evil.example.com:" + port_text()), 403, std::nullopt));
 }
 
 TEST_F(BrowserAttacks, CrossSitePostIs403AndSubmitsNothing) {

@@ -188,11 +188,19 @@ TEST_F(HttpFraming, HeadOver16KiBIs431) {
   EXPECT_TRUE(is_raw_error(read, 431, std::nullopt)) << "a 20 kB head of 200 headers";
   expect_still_healthy("a 20 kB head");
 
-  // Under the limit (about 12 kB) the same kind of head is served.
-  lines.resize(121);
-  const RawRead fits = send_one(request_head("GET", "/api/v1/health", lines));
+  // Under the limits (about 12 kB in 50 headers) a head is served.
+  std::vector<std::string> fewer = {host_line()};
+  for (int i = 0; i < 49; ++i) fewer.push_back("X-Filler-" + std::to_string(i) + ": " + std::string(230, 'f'));
+  const RawRead fits = send_one(request_head("GET", "/api/v1/health", fewer));
   ASSERT_TRUE(fits.response) << fits.describe();
-  EXPECT_EQ(fits.response->status, 200) << "a 12 kB head: " << fits.describe();
+  EXPECT_EQ(fits.response->status, 200) << "a 12 kB head of 50 headers: " << fits.describe();
+
+  // docs/api.md: more than 100 headers is a 431 too, however short.
+  std::vector<std::string> many = {host_line()};
+  for (int i = 0; i < 120; ++i) many.push_back("X-" + std::to_string(i) + ": 1");
+  EXPECT_TRUE(is_raw_error(send_one(request_head("GET", "/api/v1/health", many)), 431, std::nullopt))
+      << "121 short headers";
+  expect_still_healthy("121 headers");
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // Issue 12, item 9: a query string means exactly what it says or is refused.
 // A value with a second '=' ("mass_ratio=abc=3") is not the number after it,
-// a schedule index below -1 (the base's own schedule) is none, and a
-// parameter the route does not take ("limt") is not silently ignored: each is
-// a 400 naming the parameter. The documented parameters of every route stay
-// accepted.
+// and a parameter the route does not take ("limt") is not silently ignored:
+// each is a 400 naming the parameter. A schedule index below -1 (the base's
+// own schedule) is out of range: 422 naming it. The documented parameters of
+// every route stay accepted, schedule=-1 among them.
 
 #include "api_fixture.hpp"
 
@@ -57,11 +57,19 @@ TEST_F(QueryValues, ValueWithASecondEqualsSignIs400) {
   expect_400("/api/v1/jobs?offset=0=1", "offset");
 }
 
-TEST_F(QueryValues, ScheduleIndexBelowMinusOneIs400) {
-  expect_400(sweep_url_ + "/results?schedule=-2", "schedule");
-  expect_400(sweep_url_ + "/results?schedule=-100", "schedule");
-  // -1 is the base's own schedule (docs/sweep-format.md); 0 the first of axes.schedules.
-  expect_200(sweep_url_ + "/results?schedule=-1");
+// A number out of range is a 422 (docs/api.md's convention: limit=0 is one too).
+TEST_F(QueryValues, ScheduleIndexBelowMinusOneIs422) {
+  for (const char* value : {"-2", "-100"}) {
+    Api http = api();
+    const Reply r = http.get(sweep_url_ + "/results?schedule=" + value);
+    EXPECT_TRUE(is_error(r, 422, std::string("schedule"))) << "schedule=" << value;
+  }
+  // -1 is the base's own schedule (docs/sweep-format.md: the points of a sweep
+  // without axes.schedules have schedule_index -1), 0 the first of axes.schedules.
+  Api http = api();
+  const Reply base = http.get(sweep_url_ + "/results?schedule=-1");
+  ASSERT_EQ(base.status, 200) << "schedule=-1: " << base.describe();
+  EXPECT_EQ(base.json().value("total", -1), 4) << "every point of this sweep has schedule_index -1";
   expect_200(sweep_url_ + "/results?schedule=0");
 }
 
