@@ -141,6 +141,28 @@ TEST(StoreMigrations, AVersionOneFileIsMigratedWithItsPointsRewrittenAsDocuments
             0);
 }
 
+TEST(StoreMigrations, AVersionTwoFileGainsTheIdempotencyKeysAndKeepsItsRows) {
+  TempFolder folder;
+  const std::string path = folder.file("version-2.db");
+  // A file as version 2 wrote it: its schema and a queued job.
+  testing::exec_sql(path, migrations()[0] + migrations()[1] + "PRAGMA user_version = 2;");
+  testing::exec_sql(path, "INSERT INTO jobs (id, spec_json, created_ms) VALUES (4, '{}', 1);");
+  ASSERT_EQ(testing::query_int(path, "SELECT COUNT(*) FROM sqlite_master WHERE name = "
+                                     "'idempotency_keys'"),
+            0);
+  SqliteStore store(path);
+  EXPECT_EQ(store.schema_version(), 3);
+  EXPECT_EQ(testing::query_int(path, "PRAGMA user_version"), 3);
+  ASSERT_TRUE(store.job(4));
+  EXPECT_EQ(store.queued_units(), 1u);
+  const Admission keyed =
+      store.admit_job("{}", 10, IdempotencyKey{"after-migration", "jobs", "h", 1000});
+  ASSERT_TRUE(keyed.id);
+  EXPECT_EQ(*keyed.id, 5);
+  ASSERT_TRUE(store.key_use("after-migration", 1000));
+  EXPECT_EQ(store.key_use("after-migration", 1000)->id, 5);
+}
+
 TEST(StoreMigrations, AnUnwritablePathIsAnErrorNamingIt) {
   TempFolder folder;
   // A regular file where the database's folder should be: nothing can be created below it.

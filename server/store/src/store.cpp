@@ -12,6 +12,14 @@ std::int64_t Store::insert_job(const std::string& spec_json) {
   return *admit_job(spec_json, std::numeric_limits<std::uint64_t>::max()).id;
 }
 
+std::int64_t Store::insert_sweep(const std::string& spec_json, const std::vector<NewPoint>& points) {
+  return *admit_sweep(spec_json, points, std::numeric_limits<std::uint64_t>::max()).id;
+}
+
+std::int64_t Store::insert_study(const std::string& spec_json, std::uint64_t maxeval) {
+  return *admit_study(spec_json, maxeval, std::numeric_limits<std::uint64_t>::max()).id;
+}
+
 std::vector<EvaluationRow> Store::evaluations(std::int64_t study_id) {
   return evaluations_after(study_id, -1, std::numeric_limits<std::uint64_t>::max());
 }

@@ -3,23 +3,32 @@
 #include <stdexcept>
 #include <string>
 
+#include "idempotency_keys.hpp"
 #include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
 
 // Each write below shares its transaction with concurrent writers (group commit).
-Admission SqliteStore::admit_job(const std::string& spec_json, std::uint64_t queue_limit) {
+Admission SqliteStore::admit_job(const std::string& spec_json, std::uint64_t queue_limit,
+                                 const std::optional<IdempotencyKey>& key) {
   return impl_->writes.run([&](sqlite::Connection& connection) {
+    const TimeMs now = now_ms();
     Admission admission;
-    admission.queued = count_queued_units(connection);
-    if (admission.queued >= queue_limit) return admission;  // refused: nothing written
+    // Refused, or the key's earlier use: nothing written.
+    if (!admissible(connection, key, 1, queue_limit, now, admission)) return admission;
     auto insert =
         connection.prepare("INSERT INTO jobs (spec_json, created_ms) VALUES (?1, ?2) RETURNING id");
-    insert->bind(1, spec_json).bind(2, now_ms());
+    insert->bind(1, spec_json).bind(2, now);
     insert->step();
     admission.id = insert->column_int64(0);
+    if (key) record_key(connection, *key, *admission.id, now);
     return admission;
   });
+}
+
+std::optional<KeyUse> SqliteStore::key_use(const std::string& key, TimeMs ttl_ms) {
+  auto connection = impl_->pool.acquire();
+  return find_key(*connection, key, ttl_ms, now_ms());
 }
 
 std::optional<JobRow> SqliteStore::claim_job(const std::string& worker) {

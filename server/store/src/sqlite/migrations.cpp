@@ -177,6 +177,22 @@ ALTER TABLE sweep_points DROP COLUMN num_updates;
 ALTER TABLE sweep_points DROP COLUMN energy_j;
 )sql";
 
+// Migration 3: idempotency keys (docs/api.md, "Idempotent submissions"). A
+// key is stored with the kind and id of the unit it created and a hash of the
+// request, in the transaction that inserts the unit; one key, one row, whatever
+// the kind. Rows older than the service's time to live are purged by the next
+// submission under a key, through the index on their age.
+constexpr std::string_view kIdempotencyKeys = R"sql(
+CREATE TABLE idempotency_keys (
+  key TEXT PRIMARY KEY,
+  kind TEXT NOT NULL,
+  request_hash TEXT NOT NULL,
+  unit_id INTEGER NOT NULL,
+  created_ms INTEGER NOT NULL
+) WITHOUT ROWID;
+CREATE INDEX idempotency_keys_by_age ON idempotency_keys (created_ms);
+)sql";
+
 // The triggers that keep `kind`'s row of queue_totals equal to the queued
 // and running rows of `table`: the same for every unit table of the lifecycle.
 std::string queue_total_triggers(const std::string& table, const std::string& kind) {
@@ -202,6 +218,7 @@ const std::vector<std::string>& all_migrations() {
       std::string(kInitialTables) + queue_total_triggers("jobs", "job") +
           queue_total_triggers("studies", "study"),
       std::string(kPointResultDocument),
+      std::string(kIdempotencyKeys),
   };
   return migrations;
 }

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "idempotency_keys.hpp"
 #include "migrations.hpp"
 #include "sqlite_store_impl.hpp"
 
@@ -88,6 +89,16 @@ std::uint64_t count_queued_units(sqlite::Connection& connection) {
       "(SELECT COALESCE(SUM(queued), 0) FROM sweeps WHERE state IN ('queued', 'running'))");
   query->step();
   return query->column_uint64(0);
+}
+
+bool admissible(sqlite::Connection& connection, const std::optional<IdempotencyKey>& key,
+                std::uint64_t units, std::uint64_t queue_limit, TimeMs now, Admission& admission) {
+  if (key) {
+    admission.key_used = purge_and_find_key(connection, *key, now);
+    if (admission.key_used) return false;  // a replay takes no room in the queue
+  }
+  admission.queued = count_queued_units(connection);
+  return units <= queue_limit && admission.queued <= queue_limit - units;
 }
 
 std::uint64_t SqliteStore::queued_units() {

@@ -3,6 +3,7 @@
 // lifecycle, and the sweep helpers that run inside a caller's transaction.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,14 @@ inline constexpr UnitTable kStudiesTable{"studies", kStudyColumns, kStudyColumns
 
 // Queued jobs + queued points + queued studies, as the connection sees them.
 std::uint64_t count_queued_units(sqlite::Connection& connection);
+
+// A submission's decision before it inserts (store.hpp, "submissions"): the
+// earlier use of `key` (the caller writes nothing), else whether `units` more
+// fit under `queue_limit`. Fills `admission` (key_used, queued); true when the
+// unit may be inserted, with the key then stored by record_key
+// (idempotency_keys.hpp).
+bool admissible(sqlite::Connection& connection, const std::optional<IdempotencyKey>& key,
+                std::uint64_t units, std::uint64_t queue_limit, TimeMs now, Admission& admission);
 
 // Signed changes to a sweep's per-state point counters.
 struct CountDelta {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "idempotency_keys.hpp"
 #include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
@@ -26,19 +27,23 @@ bool same_evaluation(const EvaluationRow& stored, const EvaluationRow& row) {
 
 }  // namespace
 
-std::int64_t SqliteStore::insert_study(const std::string& spec_json, std::uint64_t maxeval) {
+Admission SqliteStore::admit_study(const std::string& spec_json, std::uint64_t maxeval,
+                                   std::uint64_t queue_limit,
+                                   const std::optional<IdempotencyKey>& key) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
-  std::int64_t id = 0;
-  {
+  const TimeMs now = now_ms();
+  Admission admission;
+  if (admissible(*connection, key, 1, queue_limit, now, admission)) {
     auto insert = connection->prepare(
         "INSERT INTO studies (spec_json, created_ms, maxeval) VALUES (?1, ?2, ?3) RETURNING id");
-    insert->bind(1, spec_json).bind(2, now_ms()).bind(3, maxeval);
+    insert->bind(1, spec_json).bind(2, now).bind(3, maxeval);
     insert->step();
-    id = insert->column_int64(0);
+    admission.id = insert->column_int64(0);
+    if (key) record_key(*connection, *key, *admission.id, now);
   }
-  transaction.commit();
-  return id;
+  transaction.commit();  // refused: only the purge of expired keys, if any
+  return admission;
 }
 
 std::optional<StudyRow> SqliteStore::claim_study(const std::string& worker) {

@@ -4,15 +4,22 @@
 #include <stdexcept>
 #include <string>
 
+#include "idempotency_keys.hpp"
 #include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
 
-std::int64_t SqliteStore::insert_sweep(const std::string& spec_json,
-                                 const std::vector<NewPoint>& points) {
+Admission SqliteStore::admit_sweep(const std::string& spec_json, const std::vector<NewPoint>& points,
+                                   std::uint64_t queue_limit,
+                                   const std::optional<IdempotencyKey>& key) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   const TimeMs now = now_ms();
+  Admission admission;
+  if (!admissible(*connection, key, points.size(), queue_limit, now, admission)) {
+    transaction.commit();  // keeps the purge of expired keys; nothing else was written
+    return admission;
+  }
   std::int64_t id = 0;
   {
     auto insert = connection->prepare(
@@ -39,8 +46,10 @@ std::int64_t SqliteStore::insert_sweep(const std::string& spec_json,
     }
   }
   settle_sweep(*connection, id, now);  // a sweep without points is done at once
+  if (key) record_key(*connection, *key, id, now);
   transaction.commit();
-  return id;
+  admission.id = id;
+  return admission;
 }
 
 std::vector<std::int64_t> SqliteStore::sweeps_with_queued_points() {

@@ -74,9 +74,33 @@ struct JobOutcome : UnitOutcome {
   std::string trajectory_json;  // stored in its own table; "" = none
 };
 
+
+// ---------------------------------------------------------------- submissions
+// A submission made under a client's Idempotency-Key (docs/api.md): the key is
+// stored with the unit it creates, in the transaction that inserts the unit.
+struct IdempotencyKey {
+  std::string key;
+  std::string kind;          // what the unit is ("jobs", "sweeps", "studies")
+  std::string request_hash;  // of the request that used the key
+  TimeMs ttl_ms = 0;         // a key older than this is forgotten (and purged)
+};
+
+// What a stored key was used for.
+struct KeyUse {
+  std::string kind;
+  std::string request_hash;
+  std::int64_t id = 0;  // the unit it created
+  TimeMs created_ms = 0;
+};
+
+// How a submission was decided. At most one of `id` and `key_used` is set;
+// neither: refused, the queue is full.
 struct Admission {
-  std::optional<std::int64_t> id;  // empty: refused, the queue is full
+  std::optional<std::int64_t> id;  // inserted
   std::uint64_t queued = 0;        // units queued when it was decided
+  // The key had been used already (for this request or another): nothing
+  // written, and the queue was not counted.
+  std::optional<KeyUse> key_used;
 };
 
 // ---------------------------------------------------------------- sweeps

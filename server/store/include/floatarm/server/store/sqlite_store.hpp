@@ -31,7 +31,10 @@ class SqliteStore final : public Store {
   std::uint64_t queued_units() override;
   std::uint64_t running_units() override;
 
-  Admission admit_job(const std::string& spec_json, std::uint64_t queue_limit) override;
+  std::optional<KeyUse> key_use(const std::string& key, TimeMs ttl_ms) override;
+
+  Admission admit_job(const std::string& spec_json, std::uint64_t queue_limit,
+                      const std::optional<IdempotencyKey>& key = std::nullopt) override;
   std::optional<JobRow> claim_job(const std::string& worker) override;
   bool finish_job(std::int64_t id, const std::string& worker, const JobOutcome& outcome) override;
   std::optional<JobRow> job(std::int64_t id) override;
@@ -39,8 +42,9 @@ class SqliteStore final : public Store {
   std::optional<std::string> job_trajectory(std::int64_t id) override;
   CancelResult cancel_job(std::int64_t id) override;
 
-  std::int64_t insert_sweep(const std::string& spec_json,
-                            const std::vector<NewPoint>& points) override;
+  Admission admit_sweep(const std::string& spec_json, const std::vector<NewPoint>& points,
+                        std::uint64_t queue_limit,
+                        const std::optional<IdempotencyKey>& key = std::nullopt) override;
   std::vector<std::int64_t> sweeps_with_queued_points() override;
   std::optional<PointRow> claim_point(std::int64_t sweep_id, const std::string& worker) override;
   std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,
@@ -52,7 +56,9 @@ class SqliteStore final : public Store {
                              const std::function<void(const PointRow&)>& visit) override;
   CancelResult cancel_sweep(std::int64_t id) override;
 
-  std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval) override;
+  Admission admit_study(const std::string& spec_json, std::uint64_t maxeval,
+                        std::uint64_t queue_limit,
+                        const std::optional<IdempotencyKey>& key = std::nullopt) override;
   std::optional<StudyRow> claim_study(const std::string& worker) override;
   std::vector<EvaluationRow> evaluations_after(std::int64_t study_id, std::int64_t after,
                                                std::uint64_t limit) override;

@@ -47,11 +47,23 @@ class Store {
   virtual std::uint64_t queued_units() = 0;
   virtual std::uint64_t running_units() = 0;
 
+  // -- submissions: admit_job, admit_sweep, admit_study
+  // Each queues its unit unless the queue would then hold more than
+  // `queue_limit` units, counted in the transaction that inserts it, so
+  // concurrent submissions cannot pass the limit together. Refused: nothing
+  // is written and the id is empty.
+  // With a `key` (an Idempotency-Key): if that key was stored less than its
+  // ttl_ms ago, its use comes back as `key_used`, nothing is written and the
+  // queue is not counted; otherwise the key is stored with the new unit in the
+  // same transaction, so of concurrent submissions under one key exactly one
+  // inserts and the others get its use. Keys older than ttl_ms are purged then.
+  //
+  // The stored use of `key` if it is younger than `ttl_ms` (a read).
+  virtual std::optional<KeyUse> key_use(const std::string& key, TimeMs ttl_ms) = 0;
+
   // -- jobs
-  // Queues a job, unless `queue_limit` units are queued already: counted in
-  // the same transaction, so concurrent submissions cannot pass the limit
-  // together. Refused: nothing is written and the id is empty.
-  virtual Admission admit_job(const std::string& spec_json, std::uint64_t queue_limit) = 0;
+  virtual Admission admit_job(const std::string& spec_json, std::uint64_t queue_limit,
+                              const std::optional<IdempotencyKey>& key = std::nullopt) = 0;
   std::int64_t insert_job(const std::string& spec_json);  // admit_job without a limit
   virtual std::optional<JobRow> claim_job(const std::string& worker) = 0;  // oldest queued, FIFO
   // False (nothing changed) unless the job is running under `worker`. A job
@@ -64,9 +76,13 @@ class Store {
   virtual std::optional<std::string> job_trajectory(std::int64_t id) = 0;
   virtual CancelResult cancel_job(std::int64_t id) = 0;
 
-  // -- sweeps (all points inserted in the same transaction as the sweep row)
-  virtual std::int64_t insert_sweep(const std::string& spec_json,
-                                    const std::vector<NewPoint>& points) = 0;
+  // -- sweeps (all points inserted in the same transaction as the sweep row,
+  // each point a unit of the queue)
+  virtual Admission admit_sweep(const std::string& spec_json, const std::vector<NewPoint>& points,
+                                std::uint64_t queue_limit,
+                                const std::optional<IdempotencyKey>& key = std::nullopt) = 0;
+  // admit_sweep without a limit
+  std::int64_t insert_sweep(const std::string& spec_json, const std::vector<NewPoint>& points);
   // Sweeps that have queued points and no cancel request, oldest first.
   virtual std::vector<std::int64_t> sweeps_with_queued_points() = 0;
   // The lowest-index queued point of the sweep; marks the sweep running.
@@ -90,7 +106,11 @@ class Store {
   virtual CancelResult cancel_sweep(std::int64_t id) = 0;
 
   // -- studies
-  virtual std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval) = 0;
+  virtual Admission admit_study(const std::string& spec_json, std::uint64_t maxeval,
+                                std::uint64_t queue_limit,
+                                const std::optional<IdempotencyKey>& key = std::nullopt) = 0;
+  // admit_study without a limit
+  std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval);
   virtual std::optional<StudyRow> claim_study(const std::string& worker) = 0;  // oldest queued
   std::vector<EvaluationRow> evaluations(std::int64_t study_id);  // all, index order
   // `after` < 0: from the start; otherwise index > after.
