@@ -9,6 +9,7 @@
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 #include "floatarm/study/sweep_spec.hpp"
+#include "idempotency.hpp"
 #include "request_body.hpp"
 
 namespace floatarm::server::service {
@@ -90,38 +91,49 @@ store::RecoveryReport Service::start() {
 
 void Service::stop() { pool_.stop(); }
 
-void Service::check_queue_room(std::uint64_t units) {
-  const std::uint64_t queued = store_.queued_units();
-  if (queued + units > limits_.queue_limit) queue_full(queued, units, limits_.queue_limit);
-}
-
-codec::Submitted Service::submit_job(std::string_view body) {
-  const core::ScenarioSpec spec = decode_body(body, codec::decode_scenario);
-  // The queue limit is checked in the transaction that inserts the job.
-  const store::Admission admission =
-      store_.admit_job(codec::encode_scenario(spec), limits_.queue_limit);
-  if (!admission.id) queue_full(admission.queued, 1, limits_.queue_limit);
+codec::Submitted Service::admitted(const store::Admission& admission,
+                                   const std::optional<store::IdempotencyKey>& key,
+                                   const std::string& collection, std::uint64_t units,
+                                   std::optional<std::uint64_t> total_points) {
+  // A concurrent request under the same key inserted first.
+  if (admission.key_used) return replay(store_, *admission.key_used, *key);
+  if (!admission.id) queue_full(admission.queued, units, limits_.queue_limit);
   pool_.notify();
-  return submitted("jobs", *admission.id);
+  return submitted(collection, *admission.id, total_points);
 }
 
-codec::Submitted Service::submit_sweep(std::string_view body) {
+// Each submission: the key's earlier use is replayed before the body is read;
+// the queue limit and the key are checked in the transaction that inserts.
+codec::Submitted Service::submit_job(std::string_view body, Key idempotency_key) {
+  const auto key = request_key(idempotency_key, "jobs", body,
+                                            limits_.idempotency_key_ttl_ms);
+  if (auto earlier = earlier_submission(store_, key)) return *earlier;
+  const core::ScenarioSpec spec = decode_body(body, codec::decode_scenario);
+  return admitted(store_.admit_job(codec::encode_scenario(spec), limits_.queue_limit, key), key,
+                  "jobs", 1);
+}
+
+codec::Submitted Service::submit_sweep(std::string_view body, Key idempotency_key) {
+  const auto key = request_key(idempotency_key, "sweeps", body,
+                                            limits_.idempotency_key_ttl_ms);
+  if (auto earlier = earlier_submission(store_, key)) return *earlier;
   const study::SweepSpec spec = decode_body(body, [&](std::string_view text) {
     return codec::decode_sweep_submission(text, limits_.max_sweep_points);
   });
   // Counted before the grid expands its axes (decoding validated the spec).
   check_points(study::point_count(spec), limits_.max_sweep_points, "axes");
   const study::SweepGrid grid = grid_of(spec);
-  check_queue_room(grid.size());
   std::vector<store::NewPoint> points;
   points.reserve(grid.size());
   for (std::uint64_t i = 0; i < grid.size(); ++i) points.push_back(codec::new_point(grid.point(i)));
-  const std::int64_t id = store_.insert_sweep(codec::encode_sweep(spec), points);
-  pool_.notify();
-  return submitted("sweeps", id, grid.size());
+  return admitted(store_.admit_sweep(codec::encode_sweep(spec), points, limits_.queue_limit, key),
+                  key, "sweeps", grid.size(), grid.size());
 }
 
-codec::Submitted Service::submit_study(std::string_view body) {
+codec::Submitted Service::submit_study(std::string_view body, Key idempotency_key) {
+  const auto key = request_key(idempotency_key, "studies", body,
+                                            limits_.idempotency_key_ttl_ms);
+  if (auto earlier = earlier_submission(store_, key)) return *earlier;
   const study::StudySpec spec = decode_body(body, [&](std::string_view text) {
     return codec::decode_study_submission(text, limits_.max_sweep_points);
   });
@@ -132,12 +144,11 @@ codec::Submitted Service::submit_study(std::string_view body) {
                  "validation.axes");
     grid_of(*spec.validation, "validation");
   }
-  check_queue_room(1);
   const auto maxeval =
       static_cast<std::uint64_t>(std::max(0, spec.optimizer.stopping.max_evaluations));
-  const std::int64_t id = store_.insert_study(codec::encode_study(spec), maxeval);
-  pool_.notify();
-  return submitted("studies", id);
+  return admitted(
+      store_.admit_study(codec::encode_study(spec), maxeval, limits_.queue_limit, key), key,
+      "studies", 1);
 }
 
 codec::Health Service::health() {

@@ -22,6 +22,7 @@ struct Submitted {
   std::string collection;  // "jobs", "sweeps" or "studies"
   std::int64_t id = 0;
   std::optional<std::uint64_t> total_points;  // a sweep's
+  bool replayed = false;  // the 202 of an earlier request under the same Idempotency-Key
   std::string location() const { return "/api/v1/" + collection + "/" + std::to_string(id); }
 };
 

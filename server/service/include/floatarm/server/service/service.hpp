@@ -31,9 +31,15 @@ class Service {
   store::RecoveryReport start();
   void stop();
 
-  codec::Submitted submit_job(std::string_view body);
-  codec::Submitted submit_sweep(std::string_view body);
-  codec::Submitted submit_study(std::string_view body);
+  // With an Idempotency-Key (docs/api.md, "Idempotent submissions"): a
+  // retry of the same request under the key returns the first one's resource
+  // marked `replayed` and creates nothing; the key used for another request
+  // (another body or kind) is Invalid; a malformed key is Malformed. Both name
+  // the header.
+  using Key = std::optional<std::string_view>;
+  codec::Submitted submit_job(std::string_view body, Key idempotency_key = std::nullopt);
+  codec::Submitted submit_sweep(std::string_view body, Key idempotency_key = std::nullopt);
+  codec::Submitted submit_study(std::string_view body, Key idempotency_key = std::nullopt);
 
   codec::Health health();
   store::JobRow job(std::int64_t id);
@@ -61,7 +67,12 @@ class Service {
   const ServiceLimits& limits() const { return limits_; }
 
  private:
-  void check_queue_room(std::uint64_t units);
+  // The submission an admission made: its resource, the replay of the key's
+  // earlier use, or QueueFull for `units`.
+  codec::Submitted admitted(const store::Admission& admission,
+                            const std::optional<store::IdempotencyKey>& key,
+                            const std::string& collection, std::uint64_t units,
+                            std::optional<std::uint64_t> total_points = std::nullopt);
 
   store::Store& store_;
   ServiceLimits limits_;

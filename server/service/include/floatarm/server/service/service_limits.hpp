@@ -14,6 +14,7 @@ struct ServiceLimits {
   unsigned study_threads = 1;                // sweep workers inside one study evaluation
   std::size_t max_trajectory_samples = 2000; // stored per job (decimated)
   std::size_t max_heuristic_points = 10000;  // per /heuristics request
+  std::int64_t idempotency_key_ttl_ms = 24 * 3600 * 1000;  // a key is kept this long
 };
 
 }  // namespace floatarm::server::service
