@@ -104,7 +104,7 @@ TEST_F(IdempotencyTest, AKeyUsedForAnotherRequestIsRefusedNamingTheHeader) {
 TEST_F(IdempotencyTest, AMalformedKeyIsRefusedNamingTheHeader) {
   Service service(store, ServiceLimits{});
   for (const std::string& key : {std::string(), std::string(256, 'k'), std::string("with space"),
-                                std::string("tab\there"), std::string("caf\xc3\xa9")}) {
+                                 std::string("tab\there"), std::string("caf\xc3\xa9")}) {
     const ServiceError e = refusal([&] { service.submit_job(kJob, key); });
     EXPECT_EQ(e.kind(), ErrorKind::Malformed) << key;
     EXPECT_EQ(e.field(), "Idempotency-Key") << key;

@@ -60,8 +60,8 @@ TEST(StoreIdempotencyKeys, AJobIsStoredWithItsKeyAndASecondUseReturnsIt) {
 TEST(StoreIdempotencyKeys, OneKeyServesOneUnitWhateverItsKind) {
   TempFolder folder;
   SqliteStore store(folder.file("keys.db"));
-  const Admission sweep = store.admit_sweep("{}", testing::grid_points(4), kNoLimit,
-                                            key("shared", "sweeps"));
+  const Admission sweep =
+      store.admit_sweep("{}", testing::grid_points(4), kNoLimit, key("shared", "sweeps"));
   ASSERT_TRUE(sweep.id);
   const Admission job = store.admit_job("{}", kNoLimit, key("shared", "jobs"));
   ASSERT_TRUE(job.key_used);
@@ -70,8 +70,8 @@ TEST(StoreIdempotencyKeys, OneKeyServesOneUnitWhateverItsKind) {
   const Admission study = store.admit_study("{}", 5, kNoLimit, key("shared", "studies"));
   ASSERT_TRUE(study.key_used);
   EXPECT_EQ(study.key_used->kind, "sweeps");
-  const Admission again = store.admit_sweep("{}", testing::grid_points(4), kNoLimit,
-                                            key("shared", "sweeps"));
+  const Admission again =
+      store.admit_sweep("{}", testing::grid_points(4), kNoLimit, key("shared", "sweeps"));
   ASSERT_TRUE(again.key_used);
   EXPECT_FALSE(again.id);
   EXPECT_EQ(count(store, "jobs"), 0);
@@ -95,7 +95,8 @@ TEST(StoreIdempotencyKeys, ARefusedSubmissionStoresNoKey) {
   EXPECT_FALSE(job.id);
   EXPECT_FALSE(job.key_used);
   EXPECT_EQ(job.queued, 1u);
-  const Admission sweep = store.admit_sweep("{}", testing::grid_points(3), 3, key("sweep", "sweeps"));
+  const Admission sweep =
+      store.admit_sweep("{}", testing::grid_points(3), 3, key("sweep", "sweeps"));
   EXPECT_FALSE(sweep.id);
   EXPECT_FALSE(sweep.key_used);
   EXPECT_FALSE(store.admit_study("{}", 5, 1, key("study", "studies")).id);
@@ -124,14 +125,16 @@ TEST(StoreIdempotencyKeys, ARepeatIsAnsweredWhenTheQueueIsFull) {
   TempFolder folder;
   SqliteStore store(folder.file("keys.db"));
   const Admission job = store.admit_job("{}", 2, key("job", "jobs"));
-  const Admission sweep = store.admit_sweep("{}", testing::grid_points(1), 2, key("sweep", "sweeps"));
+  const Admission sweep =
+      store.admit_sweep("{}", testing::grid_points(1), 2, key("sweep", "sweeps"));
   ASSERT_TRUE(job.id);
   ASSERT_TRUE(sweep.id);
   ASSERT_EQ(store.queued_units(), 2u);
   EXPECT_FALSE(store.admit_job("{}", 2).id) << "the queue is full";
   EXPECT_EQ(store.admit_job("{}", 2, key("job", "jobs")).key_used->id, *job.id);
-  EXPECT_EQ(store.admit_sweep("{}", testing::grid_points(1), 2, key("sweep", "sweeps")).key_used->id,
-            *sweep.id);
+  EXPECT_EQ(
+      store.admit_sweep("{}", testing::grid_points(1), 2, key("sweep", "sweeps")).key_used->id,
+      *sweep.id);
   EXPECT_EQ(store.queued_units(), 2u);
 }
 
@@ -147,10 +150,10 @@ TEST(StoreIdempotencyKeys, ConcurrentSubmissionsUnderOneKeyInsertExactlyOneUnit)
     for (int c = 0; c < kClients; ++c) {
       clients.emplace_back([&, c] {
         const IdempotencyKey k = key("race-" + kind, kind);
-        const Admission a =
-            kind == "jobs"     ? store.admit_job("{}", kNoLimit, k)
-            : kind == "sweeps" ? store.admit_sweep("{}", testing::grid_points(2), kNoLimit, k)
-                               : store.admit_study("{}", 5, kNoLimit, k);
+        const Admission a = kind == "jobs" ? store.admit_job("{}", kNoLimit, k)
+                            : kind == "sweeps"
+                                ? store.admit_sweep("{}", testing::grid_points(2), kNoLimit, k)
+                                : store.admit_study("{}", 5, kNoLimit, k);
         EXPECT_NE(a.id.has_value(), a.key_used.has_value());
         if (a.id) inserted.fetch_add(1);
         ids[static_cast<std::size_t>(c)] = a.id ? *a.id : a.key_used->id;

@@ -20,21 +20,23 @@ bool visible_ascii(std::string_view text) {
 }  // namespace
 
 std::optional<store::IdempotencyKey> request_key(std::optional<std::string_view> key,
-                                                     std::string_view kind, std::string_view body,
-                                                     store::TimeMs ttl_ms) {
+                                                 std::string_view kind, std::string_view body,
+                                                 store::TimeMs ttl_ms) {
   if (!key) return std::nullopt;
   const std::string header(kIdempotencyKeyHeader);
   const std::string rule = "; a key is 1 to " + std::to_string(kMaxKeyLength) +
                            " visible ASCII characters (no spaces or control characters)";
-  if (key->empty()) throw ServiceError(ErrorKind::Malformed, header + ": the key is empty" + rule, header);
+  if (key->empty())
+    throw ServiceError(ErrorKind::Malformed, header + ": the key is empty" + rule, header);
   if (key->size() > kMaxKeyLength) {
-    throw ServiceError(ErrorKind::Malformed,
-                       header + ": the key is " + std::to_string(key->size()) + " characters long" + rule,
-                       header);
+    throw ServiceError(
+        ErrorKind::Malformed,
+        header + ": the key is " + std::to_string(key->size()) + " characters long" + rule, header);
   }
   if (!visible_ascii(*key)) {
     throw ServiceError(ErrorKind::Malformed,
-                       header + ": the key holds a character that is not visible ASCII" + rule, header);
+                       header + ": the key holds a character that is not visible ASCII" + rule,
+                       header);
   }
   return store::IdempotencyKey{std::string(*key), std::string(kind), study::sha256_hex(body),
                                ttl_ms};
@@ -44,8 +46,8 @@ codec::Submitted replay(store::Store& store, const store::KeyUse& use,
                         const store::IdempotencyKey& key) {
   if (use.kind != key.kind || use.request_hash != key.request_hash) {
     const std::string header(kIdempotencyKeyHeader);
-    const std::string other = use.kind != key.kind ? "a submission to /" + use.kind
-                                                   : "a request with another body";
+    const std::string other =
+        use.kind != key.kind ? "a submission to /" + use.kind : "a request with another body";
     throw ServiceError(ErrorKind::Invalid,
                        header + ": this key was used for " + other +
                            "; a retry must repeat its request exactly, and a new request needs "
@@ -59,8 +61,8 @@ codec::Submitted replay(store::Store& store, const store::KeyUse& use,
   return submitted;
 }
 
-std::optional<codec::Submitted> earlier_submission(store::Store& store,
-                                                   const std::optional<store::IdempotencyKey>& key) {
+std::optional<codec::Submitted> earlier_submission(
+    store::Store& store, const std::optional<store::IdempotencyKey>& key) {
   if (!key) return std::nullopt;
   const std::optional<store::KeyUse> use = store.key_use(key->key, key->ttl_ms);
   if (!use) return std::nullopt;

@@ -17,8 +17,8 @@ inline constexpr std::string_view kIdempotencyKeyHeader = "Idempotency-Key";
 // "studies"); the body is hashed. A key that is not 1 to 255 visible ASCII
 // characters is Malformed, naming the header.
 std::optional<store::IdempotencyKey> request_key(std::optional<std::string_view> key,
-                                                     std::string_view kind, std::string_view body,
-                                                     store::TimeMs ttl_ms);
+                                                 std::string_view kind, std::string_view body,
+                                                 store::TimeMs ttl_ms);
 
 // The submission `use` made, replayed for a request under the same key: the
 // same resource, marked replayed. Invalid, naming the header, when `use` was

@@ -102,11 +102,10 @@ codec::Submitted Service::admitted(const store::Admission& admission,
   return submitted(collection, *admission.id, total_points);
 }
 
-// Each submission: the key's earlier use is replayed before the body is read;
+// Each submission: the key's earlier use is replayed before the body is decoded;
 // the queue limit and the key are checked in the transaction that inserts.
 codec::Submitted Service::submit_job(std::string_view body, Key idempotency_key) {
-  const auto key = request_key(idempotency_key, "jobs", body,
-                                            limits_.idempotency_key_ttl_ms);
+  const auto key = request_key(idempotency_key, "jobs", body, limits_.idempotency_key_ttl_ms);
   if (auto earlier = earlier_submission(store_, key)) return *earlier;
   const core::ScenarioSpec spec = decode_body(body, codec::decode_scenario);
   return admitted(store_.admit_job(codec::encode_scenario(spec), limits_.queue_limit, key), key,
@@ -114,8 +113,7 @@ codec::Submitted Service::submit_job(std::string_view body, Key idempotency_key)
 }
 
 codec::Submitted Service::submit_sweep(std::string_view body, Key idempotency_key) {
-  const auto key = request_key(idempotency_key, "sweeps", body,
-                                            limits_.idempotency_key_ttl_ms);
+  const auto key = request_key(idempotency_key, "sweeps", body, limits_.idempotency_key_ttl_ms);
   if (auto earlier = earlier_submission(store_, key)) return *earlier;
   const study::SweepSpec spec = decode_body(body, [&](std::string_view text) {
     return codec::decode_sweep_submission(text, limits_.max_sweep_points);
@@ -131,8 +129,7 @@ codec::Submitted Service::submit_sweep(std::string_view body, Key idempotency_ke
 }
 
 codec::Submitted Service::submit_study(std::string_view body, Key idempotency_key) {
-  const auto key = request_key(idempotency_key, "studies", body,
-                                            limits_.idempotency_key_ttl_ms);
+  const auto key = request_key(idempotency_key, "studies", body, limits_.idempotency_key_ttl_ms);
   if (auto earlier = earlier_submission(store_, key)) return *earlier;
   const study::StudySpec spec = decode_body(body, [&](std::string_view text) {
     return codec::decode_study_submission(text, limits_.max_sweep_points);
@@ -146,9 +143,8 @@ codec::Submitted Service::submit_study(std::string_view body, Key idempotency_ke
   }
   const auto maxeval =
       static_cast<std::uint64_t>(std::max(0, spec.optimizer.stopping.max_evaluations));
-  return admitted(
-      store_.admit_study(codec::encode_study(spec), maxeval, limits_.queue_limit, key), key,
-      "studies", 1);
+  return admitted(store_.admit_study(codec::encode_study(spec), maxeval, limits_.queue_limit, key),
+                  key, "studies", 1);
 }
 
 codec::Health Service::health() {

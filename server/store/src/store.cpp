@@ -12,7 +12,8 @@ std::int64_t Store::insert_job(const std::string& spec_json) {
   return *admit_job(spec_json, std::numeric_limits<std::uint64_t>::max()).id;
 }
 
-std::int64_t Store::insert_sweep(const std::string& spec_json, const std::vector<NewPoint>& points) {
+std::int64_t Store::insert_sweep(const std::string& spec_json,
+                                 const std::vector<NewPoint>& points) {
   return *admit_sweep(spec_json, points, std::numeric_limits<std::uint64_t>::max()).id;
 }
 

@@ -9,8 +9,8 @@
 
 namespace floatarm::server::store {
 
-Admission SqliteStore::admit_sweep(const std::string& spec_json, const std::vector<NewPoint>& points,
-                                   std::uint64_t queue_limit,
+Admission SqliteStore::admit_sweep(const std::string& spec_json,
+                                   const std::vector<NewPoint>& points, std::uint64_t queue_limit,
                                    const std::optional<IdempotencyKey>& key) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);

@@ -74,7 +74,6 @@ struct JobOutcome : UnitOutcome {
   std::string trajectory_json;  // stored in its own table; "" = none
 };
 
-
 // ---------------------------------------------------------------- submissions
 // A submission made under a client's Idempotency-Key (docs/api.md): the key is
 // stored with the unit it creates, in the transaction that inserts the unit.
