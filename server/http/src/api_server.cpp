@@ -3,7 +3,9 @@
 #include <httplib.h>
 
 #include <limits>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "connection_front.hpp"
 #include "floatarm/server/codec/api_documents.hpp"
@@ -179,17 +181,27 @@ void ApiServer::Impl::configure() {
   }
 }
 
+// A POST that creates a job, sweep or study: the body and the request's
+// Idempotency-Key, if it has one, go to the service; a replay of an earlier
+// request under the key says so in Idempotent-Replayed.
 template <class Submit>
 httplib::Server::Handler submission(Submit submit) {
   return guarded({}, [submit](const httplib::Request& request, httplib::Response& response) {
-    const codec::Submitted submitted = submit(request.body);
+    constexpr const char* kKey = "Idempotency-Key";
+    if (request.get_header_value_count(kKey) > 1) {
+      throw ServiceError(ErrorKind::Malformed, std::string(kKey) + ": give one key, not several", kKey);
+    }
+    std::optional<std::string> key;
+    if (request.has_header(kKey)) key = request.get_header_value(kKey);
+    const codec::Submitted submitted = submit(request.body, key);
     response.set_header("Location", submitted.location());
+    if (submitted.replayed) response.set_header("Idempotent-Replayed", "true");
     reply(response, 202, codec::submitted_document(submitted));
   });
 }
 
 void ApiServer::Impl::add_job_routes() {
-  router.Post("/api/v1/jobs", submission([this](const std::string& body) { return service.submit_job(body); }));
+  router.Post("/api/v1/jobs", submission([this](const std::string& body, const auto& key) { return service.submit_job(body, key); }));
   router.Get("/api/v1/jobs", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::jobs_document(service.jobs(query_state(request), page), page));
@@ -214,7 +226,7 @@ void ApiServer::Impl::add_job_routes() {
 }
 
 void ApiServer::Impl::add_sweep_routes() {
-  router.Post("/api/v1/sweeps", submission([this](const std::string& body) { return service.submit_sweep(body); }));
+  router.Post("/api/v1/sweeps", submission([this](const std::string& body, const auto& key) { return service.submit_sweep(body, key); }));
   router.Get("/api/v1/sweeps", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::sweeps_document(service.sweeps(query_state(request), page), page));
@@ -258,7 +270,7 @@ void ApiServer::Impl::add_sweep_routes() {
 }
 
 void ApiServer::Impl::add_study_routes() {
-  router.Post("/api/v1/studies", submission([this](const std::string& body) { return service.submit_study(body); }));
+  router.Post("/api/v1/studies", submission([this](const std::string& body, const auto& key) { return service.submit_study(body, key); }));
   router.Get("/api/v1/studies", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::studies_document(service.studies(query_state(request), page), page));
