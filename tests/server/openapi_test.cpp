@@ -234,6 +234,26 @@ TEST(OpenApi, QueryParametersHaveTheServersRanges) {
   EXPECT_EQ(evaluations.at("limit")["schema"]["default"], 1000);
 }
 
+// docs/api.md, "Idempotent submissions": the three submissions, and only they.
+TEST(OpenApi, TheSubmissionsTakeAnIdempotencyKeyAndSayWhenTheyReplay) {
+  for (const Route& route : routes()) {
+    const bool submission = route.method == "post" && (route.path == "/api/v1/jobs" ||
+                                                        route.path == "/api/v1/sweeps" ||
+                                                        route.path == "/api/v1/studies");
+    const std::map<std::string, Json> parameters = parameters_of(route);
+    EXPECT_EQ(parameters.contains("Idempotency-Key"), submission) << route.method << " " << route.path;
+    if (!submission) continue;
+    const Json& key = parameters.at("Idempotency-Key");
+    EXPECT_EQ(key["in"], "header");
+    EXPECT_EQ(key["required"], false);
+    EXPECT_EQ(key["schema"]["minLength"], 1);
+    EXPECT_EQ(key["schema"]["maxLength"], 255);
+    const Json& accepted = followed(operation(route)["responses"]["202"]);
+    ASSERT_TRUE(accepted["headers"].contains("Idempotent-Replayed")) << route.path;
+    EXPECT_EQ(accepted["headers"]["Idempotent-Replayed"]["schema"]["enum"], Json::array({"true"}));
+  }
+}
+
 TEST(OpenApi, HasTheResourceSchemas) {
   const Json& schemas = document()["components"]["schemas"];
   for (const char* name : {"Error", "Job", "JobSummary", "Sweep", "SweepSummary", "Point", "Study", "StudySummary",
