@@ -149,6 +149,7 @@ void ApiServer::Impl::configure() {
       response.set_header("Access-Control-Allow-Origin", options.cors_origin);
       response.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Idempotency-Key");
       response.set_header("Access-Control-Allow-Methods", "GET, POST, OPTIONS");
+      response.set_header("Access-Control-Expose-Headers", "Location, Idempotent-Replayed");
     });
     router.Options(R"(/api/v1/.*)", [](const httplib::Request&, httplib::Response& response) {
       response.status = 204;
