@@ -7,6 +7,7 @@
 #include "endpoint_correction.hpp"
 #include "floatarm/core/inverse_kinematics.hpp"
 #include "floatarm/core/kinematics.hpp"
+#include "floatarm/core/simulated_time.hpp"
 #include "floatarm/core/time_scaling.hpp"
 
 namespace floatarm::core::detail {
@@ -47,7 +48,7 @@ std::optional<Stop> IkUpdatingController::begin_movement(const MovementRequest& 
   const int n = model_.num_links();
   if (std::optional<Stop> stop = solve(request.eoc_at_start, q, goal_)) return stop;
   const double duration = scaled_duration(request.nominal_duration_s, q, goal_);
-  plan.periods = std::max<long>(1, std::lround(duration / dt_));  // whole control periods
+  plan.periods = movement_periods(duration, dt_);  // whole control periods
   plan.duration_s = static_cast<double>(plan.periods) * dt_;
   duration_s_ = plan.duration_s;
 

@@ -101,6 +101,7 @@ void validate_scenario(const ScenarioSpec& spec) {
     throw e.prefixed("integrator");
   }
   positive(spec.record.sample_period_s, "record.sample_period_s");
+  require(spec.record.max_samples != 1, "record.max_samples", "must be 0 (no cap) or >= 2");
 }
 
 std::string to_string(EocMode mode) {
@@ -123,6 +124,7 @@ std::string to_string(Termination termination) {
     case Termination::Unreachable: return "unreachable";
     case Termination::JointLimit: return "joint_limit";
     case Termination::NumericalFailure: return "numerical_failure";
+    case Termination::Stopped: return "stopped";
   }
   return "?";
 }

@@ -4,6 +4,7 @@
 //     (what any controller stage offers)                controller_stage.hpp
 //   the performance indices, §9                         performance_indices.hpp
 //   the check that the integration resolves the motion  center_of_mass_drift.hpp
+//   the sampled trajectory, bounded while it is taken    trajectory_recorder.hpp
 #include "floatarm/core/scenario_runner.hpp"
 
 #include <algorithm>
@@ -16,9 +17,11 @@
 #include "endpoint_correction.hpp"
 #include "floatarm/core/integrator.hpp"
 #include "floatarm/core/kinematics.hpp"
+#include "floatarm/core/simulated_time.hpp"
 #include "ik_updating_controller.hpp"
 #include "movement_stop.hpp"
 #include "performance_indices.hpp"
+#include "trajectory_recorder.hpp"
 
 namespace floatarm::core {
 namespace {
@@ -29,8 +32,9 @@ using detail::Stop;
 
 class ScenarioRun {
  public:
-  explicit ScenarioRun(const ScenarioSpec& spec)
+  ScenarioRun(const ScenarioSpec& spec, const RunLimits& limits)
       : spec_(spec),
+        limits_(limits),
         model_(spec.model),
         integrator_(model_, spec.integrator),
         controller_(spec, model_),
@@ -41,8 +45,8 @@ class ScenarioRun {
         torque_(VecX::Zero(model_.num_links())),
         indices_(model_, q_),
         drift_(model_, q_, v_),
-        sample_every_(
-            std::max<long>(1, std::lround(spec.record.sample_period_s / spec.control_period_s))) {}
+        recorder_(movement_periods(spec.record.sample_period_s, spec.control_period_s),
+                  spec.record.max_samples) {}
 
   // The first movement, then endpoint servos until the tolerance (EPS), overcompensated as
   // the spec says (EOC): §8.3, §10.
@@ -76,6 +80,10 @@ class ScenarioRun {
 
   ScenarioResult finish() {
     indices_.finish(q_, spec_.target_m, result_);  // ACC_e, EN_j, NUM_u, DIST_b (§9)
+    if (spec_.record.trajectory) {
+      result_.trajectory_samples_taken = recorder_.requested_samples(ticks_);
+      result_.trajectory = recorder_.finish();
+    }
     return std::move(result_);
   }
 
@@ -98,7 +106,10 @@ class ScenarioRun {
                                           eoc_.at_movement_start(),
                                           eoc_.at_updates()};
     detail::MovementPlan plan;
-    if (std::optional<Stop> stop = controller_.begin_movement(request, q_, v_, plan)) {
+    std::optional<Stop> stop = stop_requested();
+    if (!stop) stop = controller_.begin_movement(request, q_, v_, plan);
+    if (!stop) stop = beyond_budget(index, plan);
+    if (stop) {
       movement.completed = false;
       movement.error_m = kNaN;
       result_.movements.push_back(movement);
@@ -107,14 +118,15 @@ class ScenarioRun {
     movement.duration_s = plan.duration_s;
 
     const double dt = spec_.control_period_s;
-    std::optional<Stop> stop;
-    for (long k = 0; k < plan.periods; ++k) {
+    long k = 0;
+    for (; k < plan.periods; ++k) {
       const double t = static_cast<double>(k) * dt;
+      if (limits_.stop != nullptr && (stop = stop_requested(time_s_ + t))) break;
       bool updated = false;
       if ((stop = controller_.control(k, q_, v_, torque_, updated))) break;
       if (updated) movement.update_times_s.push_back(time_s_ + t);  // NUM_u
-      if (spec_.record.trajectory && (k % sample_every_ == 0)) {
-        record_sample(time_s_ + t, index, torque_);
+      if (spec_.record.trajectory && recorder_.due(ticks_ + k)) {
+        recorder_.add(sample(time_s_ + t, index, torque_), ticks_ + k);
       }
       indices_.begin_period(q_, v_);
       if (!integrator_.step(q_, v_, torque_, dt)) {
@@ -127,11 +139,12 @@ class ScenarioRun {
         if ((stop = drift_.check(q_, time_s_ + t + dt))) break;
       }
     }
+    ticks_ += k;
     time_s_ += plan.duration_s;
     result_.simulated_time_s = time_s_;
     if (spec_.record.trajectory) {
       controller_.end_movement();
-      record_sample(time_s_, index, VecX::Zero(model_.num_links()));
+      recorder_.set_last(sample(time_s_, index, VecX::Zero(model_.num_links())));
     }
     if (stop) {
       movement.completed = false;
@@ -143,7 +156,24 @@ class ScenarioRun {
     return stop;
   }
 
-  void record_sample(double t, int movement, const VecX& torque) {
+  // A requested stop (RunLimits::stop), at scenario time `t_s`.
+  std::optional<Stop> stop_requested(double t_s = -1.0) const {
+    if (limits_.stop == nullptr || !limits_.stop->cancelled()) return std::nullopt;
+    return Stop{Termination::Stopped,
+                "stopped on request at t = " + std::to_string(t_s < 0.0 ? time_s_ : t_s) + " s"};
+  }
+
+  // A movement that would end past the simulated-time budget (RunLimits) is not run.
+  std::optional<Stop> beyond_budget(int index, const detail::MovementPlan& plan) const {
+    if (time_s_ + plan.duration_s <= limits_.max_simulated_time_s) return std::nullopt;
+    return Stop{Termination::Stopped,
+                "movement " + std::to_string(index + 1) + " of " + std::to_string(plan.duration_s) +
+                    " s would end at t = " + std::to_string(time_s_ + plan.duration_s) +
+                    " s, past the budget of " + std::to_string(limits_.max_simulated_time_s) +
+                    " s of simulated time"};
+  }
+
+  ScenarioSample sample(double t, int movement, const VecX& torque) const {
     ScenarioSample s;
     s.time_s = t;
     s.q = q_;
@@ -153,10 +183,11 @@ class ScenarioRun {
     s.torque = torque;
     s.end_effector_m = end_effector_position(model_, q_);
     s.movement = movement;
-    result_.trajectory.push_back(std::move(s));
+    return s;
   }
 
   const ScenarioSpec& spec_;
+  const RunLimits& limits_;
   RobotModel model_;
   Integrator integrator_;
   detail::IkUpdatingController controller_;  // the controller stage (controller_stage.hpp)
@@ -166,16 +197,17 @@ class ScenarioRun {
   VecX torque_;  // (n) of the current control period
   detail::PerformanceIndices indices_;
   detail::CenterOfMassDrift drift_;
-  long sample_every_;  // control periods between two recorded samples
+  detail::TrajectoryRecorder recorder_;
+  long ticks_ = 0;  // control periods run, over all movements
   double time_s_ = 0.0;
   ScenarioResult result_;
 };
 
 }  // namespace
 
-ScenarioResult run_scenario(const ScenarioSpec& spec) {
+ScenarioResult run_scenario(const ScenarioSpec& spec, const RunLimits& limits) {
   validate_scenario(spec);
-  return ScenarioRun(spec).run();
+  return ScenarioRun(spec, limits).run();
 }
 
 }  // namespace floatarm::core

@@ -5,6 +5,7 @@
 // paper's set-up, with the project's choices where the paper is silent
 // (docs/paper-reading.md; docs/scenario.md lists them with units).
 
+#include <cstddef>
 #include <string>
 
 #include "floatarm/core/inverse_kinematics.hpp"
@@ -55,6 +56,11 @@ struct ServoingSpec {
 struct RecordSpec {
   bool trajectory = false;        // keep the sampled trajectory
   double sample_period_s = 0.1;   // rounded to a whole number of control periods
+  // At most this many samples are held while the run goes on (0 = no cap, else >= 2):
+  // when full, every other one is dropped and the spacing doubles, so they stay evenly
+  // spaced from t = 0 and the last state is kept (trajectory_recorder.hpp). Not a field
+  // of the scenario document: the caller sets it (the server, its stored-sample cap).
+  std::size_t max_samples = 0;
 };
 
 struct ScenarioSpec {

@@ -3,6 +3,7 @@
 // performance indices (§9, eq 41): ACC_e after every movement, EN_j, NUM_u and
 // DIST_b, plus the update instants and, when asked, the sampled trajectory.
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ enum class Termination {
   Unreachable,       // the target left the workspace at an IK solve (§7, §10)
   JointLimit,        // an IK solution needed a joint beyond its limits (§10)
   NumericalFailure,  // the integration produced a non-finite state
+  Stopped,           // a stop was requested, or the next movement would pass the
+                     // simulated-time budget (RunLimits, scenario_runner.hpp)
 };
 
 std::string to_string(Termination termination);
@@ -62,7 +65,11 @@ struct ScenarioResult {
   int num_updates = 0;           // NUM_u over all movements
   BaseDisturbance base;
   double simulated_time_s = 0.0;
-  std::vector<ScenarioSample> trajectory;  // when spec.record.trajectory
+  // When spec.record.trajectory: evenly spaced from t = 0, the last state at the end, at
+  // most spec.record.max_samples of them (RecordSpec).
+  std::vector<ScenarioSample> trajectory;
+  // Samples at the requested spacing before any was dropped for the cap (the last included).
+  std::size_t trajectory_samples_taken = 0;
 
   int servos() const { return movements.empty() ? 0 : static_cast<int>(movements.size()) - 1; }
   // Error after each movement in cm, as the paper's tables print it (61:30:17:12:1).

@@ -1,19 +1,14 @@
 #pragma once
-// A cancellation flag shared between whoever wants a sweep or a study to stop
-// (a signal handler, an HTTP request, a test) and the workers, which check it
-// between points and between objective evaluations. Thread-safe; lock-free.
+// The cancellation flag of sweeps and studies is core's (core/cancellation.hpp):
+// one flag reaches from whoever wants a sweep or a study to stop (a signal
+// handler, an HTTP request, a test) through the workers, which check it between
+// points and between objective evaluations, down to each running scenario,
+// which checks it between control periods.
 
-#include <atomic>
+#include "floatarm/core/cancellation.hpp"
 
 namespace floatarm::study {
 
-class CancellationToken {
- public:
-  void cancel() noexcept { cancelled_.store(true, std::memory_order_relaxed); }
-  bool cancelled() const noexcept { return cancelled_.load(std::memory_order_relaxed); }
-
- private:
-  std::atomic<bool> cancelled_{false};
-};
+using core::CancellationToken;
 
 }  // namespace floatarm::study
