@@ -57,6 +57,8 @@ const char* termination_mark(Termination t) {
       return " ⊘";
     case Termination::NumericalFailure:
       return " !";
+    case Termination::Stopped:  // the reproduction sets no stop nor budget
+      return " ■";
   }
   return "";
 }

@@ -41,7 +41,8 @@ void work(const SweepGrid& grid, const std::vector<std::uint64_t>& order,
     while (!shared.stop.load() && !(options.cancel != nullptr && options.cancel->cancelled())) {
       const std::size_t i = shared.next.fetch_add(1);
       if (i >= order.size()) break;
-      PointResult result = evaluate_point(grid, order[i], options.cache);
+      PointResult result = evaluate_point(grid, order[i], options.cache, core::RunLimits{options.cancel});
+      if (result.stopped) break;  // cancelled while it ran: not done
       std::lock_guard lock(shared.mutex);
       shared.finished.push_back(std::move(result));
       shared.ready.notify_one();
@@ -63,7 +64,8 @@ unsigned resolve_threads(unsigned threads) {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-PointResult evaluate_point(const SweepGrid& grid, std::uint64_t index, EvaluationCache* cache) {
+PointResult evaluate_point(const SweepGrid& grid, std::uint64_t index, EvaluationCache* cache,
+                           const core::RunLimits& limits) {
   PointResult out;
   out.point = grid.point(index);
   core::ScenarioSpec scenario;
@@ -86,7 +88,9 @@ PointResult evaluate_point(const SweepGrid& grid, std::uint64_t index, Evaluatio
   }
   const Clock::time_point start = Clock::now();
   try {
-    out.result = core::run_scenario(scenario);
+    out.result = core::run_scenario(scenario, limits);
+    out.stopped = out.result.termination == core::Termination::Stopped &&
+                  limits.stop != nullptr && limits.stop->cancelled();
   } catch (const core::SpecError& e) {
     out.failed = true;
     out.error = e.what();
@@ -99,7 +103,9 @@ PointResult evaluate_point(const SweepGrid& grid, std::uint64_t index, Evaluatio
     out.error = "unknown exception";
   }
   out.wall_time_s = seconds_since(start);
-  if (cache != nullptr && !out.failed) cache->store(key, out.result);
+  if (cache != nullptr && !out.failed && out.result.termination != core::Termination::Stopped) {
+    cache->store(key, out.result);
+  }
   return out;
 }
 

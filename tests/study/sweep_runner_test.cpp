@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -128,7 +129,7 @@ TEST(SweepRunner, SinksAndProgressRunOnTheCallingThread) {
   EXPECT_GT(recorder.progress.back().rate_per_s, 0.0);
 }
 
-TEST(SweepRunner, CancellingStopsWithinAPointPerWorker) {
+TEST(SweepRunner, CancellingStopsTheRunningPointsAndDeliversOnlyFinishedOnes) {
   SweepSpec spec = determinism_sweep();
   spec.axes.fields.push_back({"eoc.gain", ValueList{1.0, 0.9, 0.8}});  // 24 points
   const SweepGrid grid(spec);
@@ -149,11 +150,13 @@ TEST(SweepRunner, CancellingStopsWithinAPointPerWorker) {
   const SweepResult r = run_sweep(grid, options);
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(r.total, 24u);
-  // The three started points, and at most one the other worker had started already.
-  EXPECT_GE(r.done, 3u);
-  EXPECT_LE(r.done, 4u);
+  // The third point starts cancelled and stops at once (core::RunLimits), the one the
+  // other worker runs then stops too unless it finished first: one or two are done.
+  EXPECT_GE(r.done, 1u);
+  EXPECT_LE(r.done, 2u);
   EXPECT_EQ(r.points.size(), r.done);
-  EXPECT_EQ(cache.starts.load(), static_cast<int>(r.done));
+  EXPECT_EQ(cache.starts.load(), 3);
+  for (const PointResult& p : r.points) EXPECT_NE(p.result.termination, core::Termination::Stopped);
 
   CancellationToken before;
   before.cancel();
@@ -162,6 +165,30 @@ TEST(SweepRunner, CancellingStopsWithinAPointPerWorker) {
   const SweepResult none = run_sweep(grid, cancelled);
   EXPECT_TRUE(none.cancelled);
   EXPECT_EQ(none.done, 0u);
+}
+
+TEST(SweepRunner, ACancelStopsLongRunningPointsWithinMilliseconds) {
+  SweepSpec spec = testing::tiny_sweep();
+  spec.base.movement_time_s = 50000.0;  // minutes of computation per point if it ran out
+  spec.base.servoing.max_servos = 0;
+  const SweepGrid grid(spec);
+  CancellationToken token;
+  SweepOptions options;
+  options.threads = 2;
+  options.cancel = &token;
+  SweepResult r;
+  std::chrono::steady_clock::time_point returned;
+  std::thread run([&] {
+    r = run_sweep(grid, options);
+    returned = std::chrono::steady_clock::now();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto requested = std::chrono::steady_clock::now();
+  token.cancel();
+  run.join();
+  EXPECT_LT(std::chrono::duration<double>(returned - requested).count(), 0.1);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.done, 0u);
 }
 
 TEST(SweepRunner, AThrowingSinkStopsTheSweepAndIsRethrown) {

@@ -11,8 +11,10 @@
 //
 // A point whose run throws (an invalid scenario from a field axis, anything
 // else) becomes a failed point carrying the message; the sweep goes on.
-// Cancellation is checked by each worker before it takes the next point, so a
-// cancelled sweep stops within one point's time. An exception thrown by a sink
+// Cancellation is checked by each worker before it takes the next point and by
+// each running point between its control periods (core::RunLimits), so a
+// cancelled sweep stops within milliseconds; a point it stops is not delivered
+// (it is not done) and not cached. An exception thrown by a sink
 // stops the workers and is rethrown from run_sweep.
 
 #include <cstdint>
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "floatarm/core/scenario_result.hpp"
+#include "floatarm/core/scenario_runner.hpp"
 #include "floatarm/study/cancellation.hpp"
 #include "floatarm/study/evaluation_cache.hpp"
 #include "floatarm/study/sweep_grid.hpp"
@@ -32,6 +35,7 @@ struct PointResult {
   std::string error;         // what() of what it threw
   std::string error_field;   // SpecError::field() when it was one
   bool cached = false;       // taken from the cache
+  bool stopped = false;      // its run was stopped by the cancel: no result, not done
   double wall_time_s = 0.0;  // of the run (0 when cached)
   core::ScenarioResult result;
 };
@@ -83,9 +87,12 @@ struct SweepResult {
 // The number of workers `threads` asks for (0 = one per core, at least 1).
 unsigned resolve_threads(unsigned threads);
 
-// One point, on the calling thread (what each worker does).
+// One point, on the calling thread (what each worker does), its run bounded by
+// `limits` (core::RunLimits): once limits.stop is cancelled the run stops
+// between control periods and the point is `stopped`. A run that ends
+// Termination::Stopped is never cached.
 PointResult evaluate_point(const SweepGrid& grid, std::uint64_t index,
-                           EvaluationCache* cache = nullptr);
+                           EvaluationCache* cache = nullptr, const core::RunLimits& limits = {});
 
 // Throws SpecError for an index outside the grid; otherwise only what a sink throws.
 SweepResult run_sweep(const SweepGrid& grid, const SweepOptions& options = {});
