@@ -69,4 +69,9 @@ CancelResult SqliteStore::cancel_job(std::int64_t id) {
   return cancel_unit(*connection, kJobsTable, id);
 }
 
+bool SqliteStore::release_job(std::int64_t id, const std::string& worker) {
+  auto connection = impl_->pool.acquire();
+  return release_unit(*connection, kJobsTable, id, worker);
+}
+
 }  // namespace floatarm::server::store

@@ -155,4 +155,42 @@ CancelResult SqliteStore::cancel_sweep(std::int64_t id) {
   return result;
 }
 
+bool SqliteStore::release_point(std::int64_t sweep_id, std::uint64_t index,
+                                const std::string& worker) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);
+  const TimeMs now = now_ms();
+  State next = State::Queued;
+  {
+    auto sweep = connection->prepare("SELECT cancel_requested FROM sweeps WHERE id = ?1");
+    sweep->bind(1, sweep_id);
+    if (sweep->step() && sweep->column_int(0) != 0) next = State::Cancelled;
+  }
+  {
+    // A stop is not a failure: the attempt is given back (as release_unit does).
+    const bool cancelled = next == State::Cancelled;
+    auto release = connection->prepare(
+        "UPDATE sweep_points SET state = ?4, "
+        "attempts = CASE WHEN ?5 THEN attempts ELSE MAX(attempts - 1, 0) END, "
+        "worker = CASE WHEN ?5 THEN worker ELSE '' END, "
+        "started_ms = CASE WHEN ?5 THEN started_ms ELSE 0 END, finished_ms = ?6 "
+        "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
+    release->bind(1, sweep_id)
+        .bind(2, index)
+        .bind(3, worker)
+        .bind(4, to_string(next))
+        .bind(5, cancelled ? 1 : 0)
+        .bind(6, cancelled ? now : 0)
+        .run();
+  }
+  if (connection->changes() == 0) return false;
+  CountDelta delta;
+  delta.add(State::Running, -1);
+  delta.add(next, 1);
+  apply_counts(*connection, sweep_id, delta);
+  settle_sweep(*connection, sweep_id, now);
+  transaction.commit();
+  return true;
+}
+
 }  // namespace floatarm::server::store

@@ -38,6 +38,7 @@ class SqliteStore final : public Store {
   PageOf<JobRow> jobs(std::optional<State> state, Page page) override;
   std::optional<std::string> job_trajectory(std::int64_t id) override;
   CancelResult cancel_job(std::int64_t id) override;
+  bool release_job(std::int64_t id, const std::string& worker) override;
 
   std::int64_t insert_sweep(const std::string& spec_json,
                             const std::vector<NewPoint>& points) override;
@@ -51,6 +52,8 @@ class SqliteStore final : public Store {
   void visit_finished_points(std::int64_t sweep_id,
                              const std::function<void(const PointRow&)>& visit) override;
   CancelResult cancel_sweep(std::int64_t id) override;
+  bool release_point(std::int64_t sweep_id, std::uint64_t index,
+                     const std::string& worker) override;
 
   std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval) override;
   std::optional<StudyRow> claim_study(const std::string& worker) override;

@@ -63,6 +63,11 @@ class Store {
   virtual PageOf<JobRow> jobs(std::optional<State> state, Page page) = 0;
   virtual std::optional<std::string> job_trajectory(std::int64_t id) = 0;
   virtual CancelResult cancel_job(std::int64_t id) = 0;
+  // A job whose run was stopped (a cancel or a clean shutdown): cancelled if
+  // its cancel was requested, else back to queued with this attempt not
+  // counted (it did not fail). False (nothing changed) unless it is running
+  // under `worker`.
+  virtual bool release_job(std::int64_t id, const std::string& worker) = 0;
 
   // -- sweeps (all points inserted in the same transaction as the sweep row)
   virtual std::int64_t insert_sweep(const std::string& spec_json,
@@ -88,6 +93,11 @@ class Store {
   // Queued points are cancelled at once, running ones finish; the sweep ends
   // cancelled when none is left running.
   virtual CancelResult cancel_sweep(std::int64_t id) = 0;
+  // A point whose run was stopped: cancelled if its sweep's cancel was
+  // requested (the sweep ends when none is left running), else back to queued
+  // with this attempt not counted. False unless it is running under `worker`.
+  virtual bool release_point(std::int64_t sweep_id, std::uint64_t index,
+                             const std::string& worker) = 0;
 
   // -- studies
   virtual std::int64_t insert_study(const std::string& spec_json, std::uint64_t maxeval) = 0;
