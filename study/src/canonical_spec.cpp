@@ -147,6 +147,7 @@ std::string canonical_bytes(const ScenarioSpec& s, std::string_view version) {
   w.real(s.integrator.relative_tolerance);
   w.boolean(s.record.trajectory);
   w.real(s.record.sample_period_s);
+  w.u64(s.record.max_samples);
   return w.take();
 }
 

@@ -179,6 +179,7 @@ TEST(CanonicalSpec, ChangingAnyOneFieldChangesTheKey) {
        [](ScenarioSpec& s) { s.integrator.relative_tolerance = 1e-9; }},
       {"record.trajectory", [](ScenarioSpec& s) { s.record.trajectory = true; }},
       {"record.sample_period_s", [](ScenarioSpec& s) { s.record.sample_period_s = 0.2; }},
+      {"record.max_samples", [](ScenarioSpec& s) { s.record.max_samples = 2000; }},
       {"negative zero", [](ScenarioSpec& s) { s.target_m.z() = -0.0; }},
       {"the smallest step in a double",
        [](ScenarioSpec& s) { s.movement_time_s = std::nextafter(30.0, 31.0); }},

@@ -17,7 +17,7 @@ namespace floatarm::study {
 
 // Bump whenever results for the same spec change (core physics, runner or
 // metrics): cached results of an older version are then never used.
-inline constexpr std::string_view kEvaluationVersion = "floatarm-evaluation-1";
+inline constexpr std::string_view kEvaluationVersion = "floatarm-evaluation-2";
 
 // The bytes hashed for a spec (starts with `version`).
 std::string canonical_bytes(const core::ScenarioSpec& spec,
@@ -48,7 +48,7 @@ struct CanonicalCoverage {
   static constexpr std::size_t eoc_spec = 4;
   static constexpr std::size_t ik_options = 5;
   static constexpr std::size_t integrator_options = 4;
-  static constexpr std::size_t record_spec = 2;
+  static constexpr std::size_t record_spec = 3;
   static constexpr std::size_t heuristic_coefficients = 9;
   static constexpr std::size_t heuristic_updates = 2;
   static constexpr std::size_t fixed_updates = 3;
