@@ -32,7 +32,8 @@ core::Termination termination_from_json(const Json& value) {
                                        {"max_servos", core::Termination::MaxServos},
                                        {"unreachable", core::Termination::Unreachable},
                                        {"joint_limit", core::Termination::JointLimit},
-                                       {"numerical_failure", core::Termination::NumericalFailure}});
+                                       {"numerical_failure", core::Termination::NumericalFailure},
+                                       {"stopped", core::Termination::Stopped}});
 }
 
 core::MovementResult movement_from_json(const Json& m, int position) {

@@ -1,5 +1,6 @@
 #include "floatarm/server/codec/json_trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -67,7 +68,8 @@ Json trajectory_to_json(const core::ScenarioSpec& spec, const core::ScenarioResu
   }
   document["movements"] = std::move(movements);
   document["stored_samples"] = kept.size();
-  document["recorded_samples"] = result.trajectory.size();
+  // At the requested spacing, before the run's recorder dropped any (RecordSpec::max_samples).
+  document["recorded_samples"] = std::max(result.trajectory_samples_taken, result.trajectory.size());
   return document;
 }
 
