@@ -37,6 +37,20 @@ std::uint64_t parse_count(const ParsedArguments& args, std::string_view name, st
                    std::to_string(max) + "] (got \"" + *text + "\")");
 }
 
+// A positive number of seconds, at most `max`.
+double parse_seconds(const ParsedArguments& args, std::string_view name, double fallback, double max) {
+  const std::optional<std::string> text = args.value(name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const double s = std::stod(*text, &used);
+    if (used == text->size() && s > 0.0 && s <= max) return s;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(std::string(name) + ": must be a number of seconds in (0, " +
+                   std::to_string(static_cast<long long>(max)) + "] (got \"" + *text + "\")");
+}
+
 std::string default_web_root() {
   const std::filesystem::path root = FLOATARM_DEFAULT_WEB_ROOT;
   return std::filesystem::is_directory(root) ? root.string() : std::string();
@@ -66,6 +80,8 @@ int run(const ParsedArguments& args) {
   limits.max_sweep_points = parse_count(args, "--max-sweep-points", limits.max_sweep_points, 1, 10'000'000);
   limits.max_attempts = static_cast<int>(parse_count(args, "--max-attempts", 3, 1, 100));
   limits.study_threads = static_cast<unsigned>(parse_count(args, "--study-threads", 1, 1, 256));
+  limits.max_simulated_time_s =
+      parse_seconds(args, "--max-simulated-time-s", limits.max_simulated_time_s, 1e9);
 
   http::HttpOptions options;
   options.host = args.value("--host").value_or("127.0.0.1");
@@ -120,7 +136,7 @@ int run(const ParsedArguments& args) {
   api.serve();
   pthread_kill(signal_waiter.native_handle(), SIGTERM);  // wakes the waiter if serve() ended on its own
   signal_waiter.join();
-  service.stop();  // running points finish; a running study is left to resume
+  service.stop();  // running jobs and points are stopped and queued again; studies resume
   std::fprintf(stderr, "floatarm: stopped\n");
   return kExitOk;
 }
@@ -138,6 +154,8 @@ constexpr OptionSpec kOptions[] = {
     {"--max-sweep-points", "N", "points in one sweep before 413 (default 100000)"},
     {"--max-attempts", "N", "claims of one unit before a crash-interrupted unit is abandoned (default 3)"},
     {"--study-threads", "N", "sweep threads inside one study evaluation (default 1)"},
+    {"--max-simulated-time-s", "S",
+     "simulated time one scenario may take; longer specs are refused with 422 (default 3600)"},
 };
 
 }  // namespace
@@ -150,8 +168,9 @@ const Command& serve_command() {
       "Starts the REST API (docs/api.md) and the dashboard. Jobs, sweep points and studies\n"
       "are rows of the SQLite file before they are acknowledged; workers claim them one at a\n"
       "time, so after a crash the next start puts what was running back in the queue.\n"
-      "SIGINT or SIGTERM stops cleanly: no new requests or claims, running points finish,\n"
-      "a running study resumes from its recorded evaluations at the next start.\n"
+      "SIGINT or SIGTERM stops cleanly: no new requests or claims, running jobs and points\n"
+      "stop within milliseconds and are queued again, a running study resumes from its\n"
+      "recorded evaluations at the next start.\n"
       "Prints 'floatarm: listening on http://HOST:PORT' on stdout once it accepts requests.",
       kOptions,
       0,

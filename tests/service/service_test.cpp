@@ -1,12 +1,13 @@
 // The service over a real SQLite file: fairness between a sweep and a job,
-// cancels, a shutdown in the middle of a study and its resume, and the
-// refusals a submission can meet.
+// cancels, a shutdown in the middle of a study and its resume, the refusals a
+// submission can meet, and the stops and budgets of long runs (issue 12).
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <functional>
 #include <thread>
+#include <vector>
 
 #include "floatarm/server/codec/api_documents.hpp"
 #include "floatarm/server/codec/json.hpp"
@@ -180,6 +181,198 @@ TEST_F(ServiceTest, SubmissionsAreRefusedWithTheFieldAndTheRightKind) {
   service.submit_job("{}");
   EXPECT_EQ(refusal([&] { service.submit_job("{}"); }), ErrorKind::QueueFull);
   EXPECT_EQ(refusal([&] { service.job(999); }, &field), ErrorKind::NotFound);
+}
+
+// ------------------------------------------- stops and the simulated-time budget (issue 12)
+
+// A job of one 50 000 s movement: minutes of computation if it ran out.
+constexpr const char* kLongJob = R"({"movement_time_s": 50000, "servoing": {"max_servos": 0}})";
+
+ServiceLimits long_runs_allowed(unsigned workers) {
+  ServiceLimits limits;
+  limits.workers = workers;
+  limits.max_simulated_time_s = 1e6;
+  return limits;
+}
+
+std::string long_sweep(int points) {
+  Json targets = Json::array();
+  for (int i = 0; i < points; ++i) targets.push_back({-1.0 + 0.5 * i, 1.5});
+  return Json({{"base", {{"movement_time_s", 50000}, {"servoing", {{"max_servos", 0}}}}},
+               {"axes", {{"targets", targets}}}})
+      .dump();
+}
+
+std::vector<store::PointRow> points_of(Service& service, std::int64_t sweep) {
+  return service.sweep_results(sweep, {}, {}).points.items;
+}
+
+TEST_F(ServiceTest, ACancelStopsARunningJobWithinMilliseconds) {
+  Service service(store, long_runs_allowed(1));
+  service.start();
+  const std::int64_t id = service.submit_job(kLongJob).id;
+  ASSERT_TRUE(eventually([&] { return state_of(service.job(id)) == "running"; }));
+  std::this_thread::sleep_for(200ms);  // well inside its run
+  const auto requested = std::chrono::steady_clock::now();
+  service.cancel_job(id);
+  ASSERT_TRUE(eventually([&] { return state_of(service.job(id)) == "cancelled"; }, 1s));
+  EXPECT_LT(std::chrono::steady_clock::now() - requested, 500ms);
+  const Json job = document(service.job(id));
+  EXPECT_TRUE(job["result"].is_null());  // nothing of a stopped run is kept
+  // The worker is free again: the next job runs.
+  const std::int64_t next = service.submit_job(R"({"movement_time_s": 4, "target_m": [0, 1.5]})").id;
+  EXPECT_TRUE(eventually([&] { return state_of(service.job(next)) == "succeeded"; }));
+}
+
+TEST_F(ServiceTest, AShutdownStopsARunningJobAndQueuesItAgainForTheNextStart) {
+  std::int64_t id = 0;
+  {
+    Service service(store, long_runs_allowed(1));
+    service.start();
+    id = service.submit_job(kLongJob).id;
+    ASSERT_TRUE(eventually([&] { return state_of(service.job(id)) == "running"; }));
+    const auto requested = std::chrono::steady_clock::now();
+    service.stop();
+    EXPECT_LT(std::chrono::steady_clock::now() - requested, 1s);
+    const Json stopped = document(service.job(id));
+    EXPECT_EQ(state_of(stopped), "queued");  // not failed, not lost
+    EXPECT_EQ(stopped["attempts"], 0);       // a clean shutdown is not a failed attempt
+  }
+  Service service(store, long_runs_allowed(1));
+  const store::RecoveryReport recovered = service.start();
+  EXPECT_EQ(recovered.jobs_requeued, 0u);  // nothing was left running
+  ASSERT_TRUE(eventually([&] { return state_of(service.job(id)) == "running"; }));
+  EXPECT_EQ(document(service.job(id))["attempts"], 1);  // claimed once more, not twice
+  service.cancel_job(id);
+  EXPECT_TRUE(eventually([&] { return state_of(service.job(id)) == "cancelled"; }, 1s));
+}
+
+TEST_F(ServiceTest, ASweepsCancelStopsItsRunningPoints) {
+  Service service(store, long_runs_allowed(2));
+  service.start();
+  const std::int64_t id = service.submit_sweep(long_sweep(3)).id;
+  ASSERT_TRUE(eventually([&] { return document(service.sweep(id))["counts"]["running"] == 2; }));
+  service.cancel_sweep(id);
+  ASSERT_TRUE(eventually([&] { return state_of(service.sweep(id)) == "cancelled"; }, 1s));
+  const Json counts = document(service.sweep(id))["counts"];
+  EXPECT_EQ(counts["cancelled"], 3);
+  EXPECT_EQ(counts["running"], 0);
+  for (const store::PointRow& p : points_of(service, id)) EXPECT_EQ(p.state, store::State::Cancelled);
+}
+
+TEST_F(ServiceTest, AShutdownQueuesRunningPointsAgainWithTheirAttemptGivenBack) {
+  std::int64_t id = 0;
+  {
+    Service service(store, long_runs_allowed(2));
+    service.start();
+    id = service.submit_sweep(long_sweep(2)).id;
+    ASSERT_TRUE(eventually([&] { return document(service.sweep(id))["counts"]["running"] == 2; }));
+    const auto requested = std::chrono::steady_clock::now();
+    service.stop();
+    EXPECT_LT(std::chrono::steady_clock::now() - requested, 1s);
+    const Json counts = document(service.sweep(id))["counts"];
+    EXPECT_EQ(counts["queued"], 2);
+    EXPECT_EQ(counts["running"], 0);
+    for (const store::PointRow& p : points_of(service, id)) {
+      EXPECT_EQ(p.state, store::State::Queued);
+      EXPECT_EQ(p.attempts, 0);
+    }
+  }
+  Service service(store, long_runs_allowed(2));
+  service.start();
+  ASSERT_TRUE(eventually([&] { return document(service.sweep(id))["counts"]["running"] == 2; }));
+  service.cancel_sweep(id);
+  EXPECT_TRUE(eventually([&] { return state_of(service.sweep(id)) == "cancelled"; }, 1s));
+}
+
+TEST_F(ServiceTest, AShutdownStopsARunningStudysEvaluationPromptly) {
+  ServiceLimits limits = long_runs_allowed(1);
+  Service service(store, limits);
+  service.start();
+  // Every scenario of an evaluation takes minutes of computation.
+  const std::string study =
+      Json({{"training", {{"base", {{"movement_time_s", 50000}, {"servoing", {{"max_servos", 0}}}}},
+                          {"axes", {{"targets", {{1, 1}, {-1, 2}}}}}}},
+            {"coefficients", {{"a0", {{"lower", 40}, {"upper", 70}}}, {"a1", Json::object()}}},
+            {"optimizer", {{"algorithm", "BOBYQA"}, {"maxeval", 5}}}})
+          .dump();
+  const std::int64_t id = service.submit_study(study).id;
+  ASSERT_TRUE(eventually([&] { return state_of(service.study(id)) == "running"; }));
+  std::this_thread::sleep_for(200ms);
+  const auto requested = std::chrono::steady_clock::now();
+  service.stop();
+  EXPECT_LT(std::chrono::steady_clock::now() - requested, 1s);
+  const Json stopped = document(service.study(id));
+  EXPECT_EQ(state_of(stopped), "queued");  // left to resume
+  EXPECT_EQ(stopped["evaluations"], 0);    // the interrupted evaluation is not recorded
+}
+
+TEST_F(ServiceTest, ASpecLongerThanTheBudgetIsRefusedNamingTheFieldThatMakesItSo) {
+  Service service(store, {});  // the default budget; not started
+  std::string field;
+  // The issue's job: about 2.4 h of one worker before the budget.
+  const char* issue =
+      R"({"movement_time_s":50000,"servoing":{"max_servos":1000,"movement_time_s":50000,"tolerance_m":1e-12},"record":{"sample_period_s":1000}})";
+  try {
+    service.submit_job(issue);
+    ADD_FAILURE() << "accepted";
+  } catch (const ServiceError& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Invalid);
+    EXPECT_EQ(e.field(), "movement_time_s");
+    const std::string message = e.what();
+    EXPECT_NE(message.find("5.005e+07 s"), std::string::npos) << message;  // 50000 + 1000 × 50000
+    EXPECT_NE(message.find("3600 s"), std::string::npos) << message;
+  }
+  EXPECT_EQ(refusal([&] { service.submit_job(R"({"servoing": {"max_servos": 1000}})"); }, &field),
+            ErrorKind::Invalid);
+  EXPECT_EQ(field, "servoing.max_servos");
+  EXPECT_EQ(refusal([&] { service.submit_job(R"({"servoing": {"max_servos": 1, "movement_time_s": 4000}})"); },
+                    &field),
+            ErrorKind::Invalid);
+  EXPECT_EQ(field, "servoing.movement_time_s");
+  // Sweeps: the base's field, or the axis that sets it.
+  EXPECT_EQ(refusal([&] { service.submit_sweep(long_sweep(2)); }, &field), ErrorKind::Invalid);
+  EXPECT_EQ(field, "base.movement_time_s");
+  const std::string axis_sweep =
+      Json({{"axes", {{"targets", {{0, 1.5}}},
+                      {"fields", {{{"path", "eoc.gain"}, {"values", {1.0, 0.5}}},
+                                  {{"path", "servoing.max_servos"}, {"values", {5, 1000}}}}}}}})
+          .dump();
+  EXPECT_EQ(refusal([&] { service.submit_sweep(axis_sweep); }, &field), ErrorKind::Invalid);
+  EXPECT_EQ(field, "axes.fields[1]");
+  // A study's sweeps, under their place in the document.
+  std::string study = small_study(10);
+  Json long_study = Json::parse(study);
+  long_study["training"]["base"]["movement_time_s"] = 50000;
+  EXPECT_EQ(refusal([&] { service.submit_study(long_study.dump()); }, &field), ErrorKind::Invalid);
+  EXPECT_EQ(field, "training.base.movement_time_s");
+  // The paper's case and a study's default fit with a wide margin.
+  EXPECT_NO_THROW(service.submit_job("{}"));
+  EXPECT_NO_THROW(service.submit_study(study));
+  EXPECT_NO_THROW(service.submit_sweep(line_sweep(5)));
+}
+
+TEST_F(ServiceTest, AJobsTrajectoryIsBoundedWhileItRuns) {
+  ServiceLimits limits;
+  limits.workers = 1;
+  limits.max_trajectory_samples = 500;
+  Service service(store, limits);
+  service.start();
+  // 300 s sampled every control period: 60 001 samples at the requested spacing.
+  const std::int64_t id = service.submit_job(
+      R"({"movement_time_s": 300, "servoing": {"max_servos": 0}, "record": {"sample_period_s": 0.005}})").id;
+  ASSERT_TRUE(eventually([&] { return state_of(service.job(id)) == "succeeded"; }));
+  const Json trajectory = Json::parse(service.job_trajectory(id));
+  const Json& rows = trajectory["rows"];
+  EXPECT_LE(rows.size(), 500u);
+  EXPECT_EQ(trajectory["stored_samples"], rows.size());
+  EXPECT_EQ(trajectory["recorded_samples"], 60001);
+  EXPECT_EQ(rows.front()[0].get<double>(), 0.0);  // time_s
+  EXPECT_NEAR(rows.back()[0].get<double>(), 300.0, 1e-9);
+  const double spacing = rows[1][0].get<double>() - rows[0][0].get<double>();
+  for (std::size_t i = 1; i + 1 < rows.size(); ++i) {
+    EXPECT_NEAR(rows[i][0].get<double>() - rows[i - 1][0].get<double>(), spacing, 1e-6) << i;
+  }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "floatarm/study/sweep_runner.hpp"
 #include "floatarm/study/sweep_spec.hpp"
 #include "request_body.hpp"
+#include "time_budget.hpp"
 
 namespace floatarm::server::service {
 namespace {
@@ -97,6 +98,7 @@ void Service::check_queue_room(std::uint64_t units) {
 
 codec::Submitted Service::submit_job(std::string_view body) {
   const core::ScenarioSpec spec = decode_body(body, codec::decode_scenario);
+  check_time_budget(spec, limits_.max_simulated_time_s);
   // The queue limit is checked in the transaction that inserts the job.
   const store::Admission admission =
       store_.admit_job(codec::encode_scenario(spec), limits_.queue_limit);
@@ -110,6 +112,7 @@ codec::Submitted Service::submit_sweep(std::string_view body) {
   // Counted before the grid expands its axes (decoding validated the spec).
   check_points(study::point_count(spec), limits_.max_sweep_points, "axes");
   const study::SweepGrid grid = grid_of(spec);
+  check_time_budget(grid, limits_.max_simulated_time_s);
   check_queue_room(grid.size());
   std::vector<store::NewPoint> points;
   points.reserve(grid.size());
@@ -122,11 +125,12 @@ codec::Submitted Service::submit_sweep(std::string_view body) {
 codec::Submitted Service::submit_study(std::string_view body) {
   const study::StudySpec spec = decode_body(body, codec::decode_study_submission);
   check_points(study::point_count(spec.training), limits_.max_sweep_points, "training.axes");
-  grid_of(spec.training, "training");
+  check_time_budget(grid_of(spec.training, "training"), limits_.max_simulated_time_s, "training");
   if (spec.validation) {
     check_points(study::point_count(*spec.validation), limits_.max_sweep_points,
                  "validation.axes");
-    grid_of(*spec.validation, "validation");
+    check_time_budget(grid_of(*spec.validation, "validation"), limits_.max_simulated_time_s,
+                      "validation");
   }
   check_queue_room(1);
   const auto maxeval =
@@ -167,6 +171,7 @@ std::string Service::job_trajectory(std::int64_t id) {
 
 store::JobRow Service::cancel_job(std::int64_t id) {
   check_cancel(store_.cancel_job(id), "job", id);
+  pool_.cancel_job(id);  // a running job's scenario stops within milliseconds
   return job(id);
 }
 
@@ -197,6 +202,7 @@ codec::SweepResults Service::sweep_results(std::int64_t id, const store::PointFi
 
 store::SweepRow Service::cancel_sweep(std::int64_t id) {
   check_cancel(store_.cancel_sweep(id), "sweep", id);
+  pool_.cancel_sweep(id);  // its running points stop within milliseconds
   return found(store_.sweep(id), "sweep", id);
 }
 

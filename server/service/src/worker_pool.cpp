@@ -58,18 +58,21 @@ void WorkerPool::stop() {
     stopping_ = true;
   }
   wake_.notify_all();
-  {
-    std::lock_guard lock(studies_mutex_);
-    for (auto& [id, token] : running_studies_) token->cancel();
-  }
+  running_.cancel_all();  // a unit registered after this sees stopping_ (stop_if_stopping)
   for (std::thread& t : threads_) t.join();
   threads_.clear();
   worker_count_.store(0);
 }
 
-void WorkerPool::cancel_study(std::int64_t study_id) {
-  std::lock_guard lock(studies_mutex_);
-  if (const auto it = running_studies_.find(study_id); it != running_studies_.end()) it->second->cancel();
+void WorkerPool::cancel_job(std::int64_t job_id) { running_.cancel(UnitKind::Job, job_id); }
+
+void WorkerPool::cancel_sweep(std::int64_t sweep_id) { running_.cancel(UnitKind::Sweep, sweep_id); }
+
+void WorkerPool::cancel_study(std::int64_t study_id) { running_.cancel(UnitKind::Study, study_id); }
+
+void WorkerPool::stop_if_stopping(RunningUnits::Registration& running) {
+  std::lock_guard lock(wake_mutex_);
+  if (stopping_) running.cancel();
 }
 
 void WorkerPool::worker_loop(unsigned number) {
@@ -135,7 +138,7 @@ bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
     const std::optional<store::JobRow> job = store_.claim_job(worker);
     if (!job) return false;
     served();
-    store_.finish_job(job->id, worker, run_job(job->spec_json, limits_));
+    run_job(*job, worker);
     return true;
   }
   if (kind == 1) {
@@ -167,13 +170,38 @@ bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
   return true;
 }
 
+void WorkerPool::run_job(const store::JobRow& job, const std::string& worker) {
+  RunningUnits::Registration running(running_, UnitKind::Job, job.id);
+  stop_if_stopping(running);
+  // A cancel between the claim and the registration found no token to stop.
+  if (const std::optional<store::JobRow> row = store_.job(job.id); row && row->cancel_requested) {
+    running.cancel();
+  }
+  const JobRun run = service::run_job(job.spec_json, limits_, &running.token());
+  if (run.stopped) {
+    store_.release_job(job.id, worker);  // cancelled if asked, else queued again
+    return;
+  }
+  store_.finish_job(job.id, worker, run.outcome);
+}
+
 void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker) {
+  RunningUnits::Registration running(running_, UnitKind::Sweep, sweep_id);
+  stop_if_stopping(running);
   store::PointOutcome outcome;
   try {
     const std::optional<store::SweepRow> sweep = store_.sweep(sweep_id);
     if (!sweep) return;
+    if (sweep->cancel_requested) running.cancel();  // a cancel before the registration
     const auto grid = grids_.get(sweep_id, sweep->spec_json);
-    outcome = codec::point_outcome(study::evaluate_point(*grid, point.index));
+    const study::PointResult result = study::evaluate_point(
+        *grid, point.index, nullptr,
+        core::RunLimits{&running.token(), limits_.max_simulated_time_s});
+    if (result.stopped) {
+      store_.release_point(sweep_id, point.index, worker);  // cancelled if asked, else queued
+      return;
+    }
+    outcome = codec::point_outcome(result);
   } catch (const std::exception& e) {
     outcome.index = point.index;
     outcome.state = store::State::Failed;
@@ -183,20 +211,13 @@ void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, 
 }
 
 void WorkerPool::run_study(const store::StudyRow& study, const std::string& worker) {
-  auto token = std::make_shared<study::CancellationToken>();
+  StudyRun run;
   {
-    std::lock_guard lock(studies_mutex_);
-    running_studies_[study.id] = token;
-  }
-  {
-    std::lock_guard lock(wake_mutex_);
-    if (stopping_) token->cancel();
-  }
-  if (store_.study_cancel_requested(study.id)) token->cancel();
-  const StudyRun run = run_stored_study(store_, study, limits_, *token);
-  {
-    std::lock_guard lock(studies_mutex_);
-    running_studies_.erase(study.id);
+    RunningUnits::Registration running(running_, UnitKind::Study, study.id);
+    stop_if_stopping(running);
+    if (store_.study_cancel_requested(study.id)) running.cancel();
+    // The token reaches each scenario of the running evaluation (core::RunLimits).
+    run = run_stored_study(store_, study, limits_, running.token());
   }
   if (run.interrupted) {
     store_.release_study(study.id, worker);

@@ -12,7 +12,11 @@ struct ServiceLimits {
   std::uint64_t max_sweep_points = 100000;   // points in one sweep before 413
   int max_attempts = 3;                      // claims of one unit before it is abandoned
   unsigned study_threads = 1;                // sweep workers inside one study evaluation
-  std::size_t max_trajectory_samples = 2000; // stored per job (decimated)
+  std::size_t max_trajectory_samples = 2000; // held while a job runs and stored (decimated)
+  // Simulated time per scenario (a job, a sweep point, a study's scenario), s:
+  // a spec whose worst case passes it is refused (422); a run that velocity
+  // time scaling stretches past it ends stopped. The paper's cases take 60 s.
+  double max_simulated_time_s = 3600.0;
   std::size_t max_heuristic_points = 10000;  // per /heuristics request
 };
 
