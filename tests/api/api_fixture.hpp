@@ -48,10 +48,10 @@ constexpr bool kSanitized =
     false;
 #endif
 
-// A scenario that runs for a while (about a second of CPU in a release build:
-// 6000 s of simulated movement without servos), so a test can see it queued
-// or running.
-constexpr const char* kSlowScenario = R"({"movement_time_s": 6000, "servoing": {"max_servos": 0}})";
+// A scenario that runs for a while (about half a second of CPU in a release
+// build: 3500 s of simulated movement without servos, inside the server's
+// default budget of 3600 s), so a test can see it queued or running.
+constexpr const char* kSlowScenario = R"({"movement_time_s": 3500, "servoing": {"max_servos": 0}})";
 
 // A scenario of a millisecond or so.
 constexpr const char* kQuickScenario = R"({"movement_time_s": 5, "servoing": {"max_servos": 0}})";

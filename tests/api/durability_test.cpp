@@ -244,7 +244,8 @@ TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
   // (The kill -9 test compares the points with the CLI; here completeness will do.)
   const std::vector<int> attempts =
       expect_complete_and_equal_to_cli(again, url, doc, total, /*compare_with_cli=*/false);
-  // SIGTERM lets running points finish: none is run twice.
+  // SIGTERM stops running points and queues them again with the attempt given
+  // back: none counts two attempts.
   for (std::size_t i = 0; i < attempts.size(); ++i) {
     EXPECT_EQ(attempts[i], 1) << "point " << i;
   }

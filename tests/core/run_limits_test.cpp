@@ -45,7 +45,7 @@ TEST(RunLimits, AStopRequestedBeforeTheRunEndsItBeforeItsFirstControlPeriod) {
 }
 
 TEST(RunLimits, AStopRequestedDuringALongMovementEndsTheRunWithinMilliseconds) {
-  // 50 000 s of simulated time in one movement: minutes of computation if it ran out.
+  // 50 000 s of simulated time in one movement: seconds of computation if it ran out.
   const ScenarioSpec spec = paper_scenario(50000.0, 0, 6.0);
   CancellationToken stop;
   ScenarioResult result;

@@ -185,7 +185,7 @@ TEST_F(ServiceTest, SubmissionsAreRefusedWithTheFieldAndTheRightKind) {
 
 // ------------------------------------------- stops and the simulated-time budget (issue 12)
 
-// A job of one 50 000 s movement: minutes of computation if it ran out.
+// A job of one 50 000 s movement: seconds of computation if it ran out.
 constexpr const char* kLongJob = R"({"movement_time_s": 50000, "servoing": {"max_servos": 0}})";
 
 ServiceLimits long_runs_allowed(unsigned workers) {
@@ -289,7 +289,7 @@ TEST_F(ServiceTest, AShutdownStopsARunningStudysEvaluationPromptly) {
   ServiceLimits limits = long_runs_allowed(1);
   Service service(store, limits);
   service.start();
-  // Every scenario of an evaluation takes minutes of computation.
+  // Every scenario of an evaluation takes seconds of computation.
   const std::string study =
       Json({{"training", {{"base", {{"movement_time_s", 50000}, {"servoing", {{"max_servos", 0}}}}},
                           {"axes", {{"targets", {{1, 1}, {-1, 2}}}}}}},

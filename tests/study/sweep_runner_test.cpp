@@ -169,7 +169,7 @@ TEST(SweepRunner, CancellingStopsTheRunningPointsAndDeliversOnlyFinishedOnes) {
 
 TEST(SweepRunner, ACancelStopsLongRunningPointsWithinMilliseconds) {
   SweepSpec spec = testing::tiny_sweep();
-  spec.base.movement_time_s = 50000.0;  // minutes of computation per point if it ran out
+  spec.base.movement_time_s = 50000.0;  // seconds of computation per point if it ran out
   spec.base.servoing.max_servos = 0;
   const SweepGrid grid(spec);
   CancellationToken token;
