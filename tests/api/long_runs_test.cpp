@@ -28,7 +28,7 @@ TEST_F(LongRuns, TheIssuesJobIsRefusedUnderTheDefaultBudgetNamingItsField) {
   const Reply r = http.post(
       "/api/v1/jobs",
       R"({"movement_time_s":50000,"servoing":{"max_servos":1000,"movement_time_s":50000,"tolerance_m":1e-12},"record":{"sample_period_s":1000}})");
-  EXPECT_TRUE(is_error(r, 422, std::string("movement_time_s")));
+  ASSERT_TRUE(is_error(r, 422, std::string("movement_time_s")));
   const std::string message = r.json()["error"].get<std::string>();
   EXPECT_NE(message.find("5.005e+07 s"), std::string::npos) << message;  // the worst case
   EXPECT_NE(message.find("3600 s"), std::string::npos) << message;         // the budget
