@@ -12,6 +12,8 @@
 namespace floatarm::server::codec {
 namespace {
 
+constexpr const char* kTargetPointMessage = "must be [x, y] or [x, y, z] (m)";
+
 template <class Decode>
 auto prefixed(const std::string& prefix, Decode&& decode) -> decltype(decode()) {
   if (prefix.empty()) return decode();
@@ -35,7 +37,7 @@ study::TargetList target_list_from_json(const Json& value, const std::string& pa
     const std::string at = element_path(path, i);
     const Json& point = read_array(array[i], at);
     if (point.size() != 2 && point.size() != 3) {
-      throw core::SpecError(at, "must be [x, y] or [x, y, z] (m)");
+      throw core::SpecError(at, kTargetPointMessage);
     }
     core::Vec3 p = core::Vec3::Zero();
     for (std::size_t k = 0; k < point.size(); ++k) {
@@ -86,6 +88,12 @@ study::SweepAxes axes_from_json(const Json& value, const std::string& path) {
       ObjectReader field(array[i], element_path(at, i));
       study::FieldAxis axis;
       axis.path = read_string(field.require("path"), field.path_of("path"));
+      // No field's path holds a control character; refused here so the
+      // message can show the path whole (study's would end at a NUL).
+      if (const std::string shown = escape_control(axis.path); shown != axis.path) {
+        throw core::SpecError(field.path_of("path"),
+                              "'" + shown + "' is not a numeric scenario field a sweep can set");
+      }
       axis.values = values_from_json(field.require("values"), field.path_of("values"));
       field.finish();
       axes.fields.push_back(std::move(axis));
@@ -138,14 +146,32 @@ void validate_sweep(const study::SweepSpec& sweep, const std::string& path) {
 
 }  // namespace
 
+void add_sweep_limits(ParseLimits& limits, const std::string& prefix, std::uint64_t max_points) {
+  const std::string axes = member_path(prefix, "axes");
+  const std::string n = std::to_string(max_points);
+  const std::string over = "more than " + n + " entries: a sweep has at most " + n +
+                           " points on this server, and each entry is one point at least";
+  const auto most = static_cast<std::size_t>(max_points);
+  for (const char* list :
+       {"mass_ratios", "targets", "targets.x_m", "targets.y_m", "schedules", "fields[].values"}) {
+    limits.arrays.push_back({member_path(axes, list), most, over, core::SpecError::Kind::OverLimit});
+  }
+  limits.arrays.push_back({member_path(axes, "targets[]"), 3, kTargetPointMessage,
+                           core::SpecError::Kind::Invalid});
+}
+
 std::uint64_t read_unsigned(const Json& value, const std::string& path, std::uint64_t max) {
-  if (value.is_number_unsigned()) {
+  // The parser gives a literal >= 0 as unsigned; a document built in code
+  // (an encoded spec read back as a Json) holds a signed integer.
+  if (value.is_number_integer()) {
+    if (!value.is_number_unsigned() && value.get<std::int64_t>() < 0) {
+      throw core::SpecError(path, "must be >= 0");
+    }
     const auto n = value.get<std::uint64_t>();
     if (n <= max) return n;
     throw core::SpecError(path, "must be at most " + std::to_string(max));
   }
-  if (value.is_number_integer()) throw core::SpecError(path, "must be >= 0");
-  if (value.is_number_float()) throw core::SpecError(path, "must be an integer (write 2, not 2.0)");
+  if (value.is_number_float()) refuse_float_as_integer(value, path);
   throw core::SpecError(path, "must be a non-negative integer");
 }
 

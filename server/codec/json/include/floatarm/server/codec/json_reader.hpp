@@ -22,7 +22,12 @@
 
 namespace floatarm::server::codec {
 
-// `parent.key`, or `key` when parent is the root ("").
+// `text` with every control character (below U+0020, and U+007F) written as
+// \u00XX: what a user wrote, whole and on one line, for an error's field or
+// message (an embedded NUL would otherwise cut the C string of what()).
+std::string escape_control(std::string_view text);
+
+// `parent.key`, or `key` when parent is the root (""); the key escape_control()ed.
 std::string member_path(std::string_view parent, std::string_view key);
 // `parent[index]`.
 std::string element_path(std::string_view parent, std::size_t index);
@@ -74,6 +79,9 @@ class ObjectReader {
 double read_number(const Json& value, const std::string& path);
 // An integer in [INT_MIN, INT_MAX] (2.0 is not an integer; write 2).
 int read_integer(const Json& value, const std::string& path);
+// Throws SpecError(path, ...) for a float where an integer is wanted, saying
+// how to write it (2.0 -> 2) or that it is none (1.5, 1e300).
+[[noreturn]] void refuse_float_as_integer(const Json& value, const std::string& path);
 std::string read_string(const Json& value, const std::string& path);
 // An array; throws "must be an array".
 const Json& read_array(const Json& value, const std::string& path);
@@ -92,7 +100,8 @@ Enum read_enum(const Json& value, const std::string& path,
     if (name == text) return choice;
     listed += (listed.empty() ? "\"" : ", \"") + std::string(name) + "\"";
   }
-  throw core::SpecError(path, "must be one of " + listed + " (got \"" + text + "\")");
+  throw core::SpecError(path,
+                        "must be one of " + listed + " (got \"" + escape_control(text) + "\")");
 }
 
 }  // namespace floatarm::server::codec
