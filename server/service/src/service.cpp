@@ -11,6 +11,7 @@
 #include "floatarm/study/sweep_spec.hpp"
 #include "idempotency.hpp"
 #include "request_body.hpp"
+#include "time_budget.hpp"
 
 namespace floatarm::server::service {
 namespace {
@@ -108,6 +109,7 @@ codec::Submitted Service::submit_job(std::string_view body, Key idempotency_key)
   const auto key = request_key(idempotency_key, "jobs", body, limits_.idempotency_key_ttl_ms);
   if (auto earlier = earlier_submission(store_, key)) return *earlier;
   const core::ScenarioSpec spec = decode_body(body, codec::decode_scenario);
+  check_time_budget(spec, limits_.max_simulated_time_s);
   return admitted(store_.admit_job(codec::encode_scenario(spec), limits_.queue_limit, key), key,
                   "jobs", 1);
 }
@@ -121,6 +123,7 @@ codec::Submitted Service::submit_sweep(std::string_view body, Key idempotency_ke
   // Counted before the grid expands its axes (decoding validated the spec).
   check_points(study::point_count(spec), limits_.max_sweep_points, "axes");
   const study::SweepGrid grid = grid_of(spec);
+  check_time_budget(grid, limits_.max_simulated_time_s);
   std::vector<store::NewPoint> points;
   points.reserve(grid.size());
   for (std::uint64_t i = 0; i < grid.size(); ++i) points.push_back(codec::new_point(grid.point(i)));
@@ -135,11 +138,12 @@ codec::Submitted Service::submit_study(std::string_view body, Key idempotency_ke
     return codec::decode_study_submission(text, limits_.max_sweep_points);
   });
   check_points(study::point_count(spec.training), limits_.max_sweep_points, "training.axes");
-  grid_of(spec.training, "training");
+  check_time_budget(grid_of(spec.training, "training"), limits_.max_simulated_time_s, "training");
   if (spec.validation) {
     check_points(study::point_count(*spec.validation), limits_.max_sweep_points,
                  "validation.axes");
-    grid_of(*spec.validation, "validation");
+    check_time_budget(grid_of(*spec.validation, "validation"), limits_.max_simulated_time_s,
+                      "validation");
   }
   const auto maxeval =
       static_cast<std::uint64_t>(std::max(0, spec.optimizer.stopping.max_evaluations));
@@ -178,6 +182,7 @@ std::string Service::job_trajectory(std::int64_t id) {
 
 store::JobRow Service::cancel_job(std::int64_t id) {
   check_cancel(store_.cancel_job(id), "job", id);
+  pool_.cancel_job(id);  // a running job's scenario stops within milliseconds
   return job(id);
 }
 
@@ -208,6 +213,7 @@ codec::SweepResults Service::sweep_results(std::int64_t id, const store::PointFi
 
 store::SweepRow Service::cancel_sweep(std::int64_t id) {
   check_cancel(store_.cancel_sweep(id), "sweep", id);
+  pool_.cancel_sweep(id);  // its running points stop within milliseconds
   return found(store_.sweep(id), "sweep", id);
 }
 
