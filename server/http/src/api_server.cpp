@@ -8,6 +8,7 @@
 #include <string>
 
 #include "connection_front.hpp"
+#include "httplib_router.hpp"
 #include "floatarm/server/codec/api_documents.hpp"
 #include "floatarm/server/codec/heuristics_documents.hpp"
 #include "floatarm/server/codec/openapi_document.hpp"
@@ -76,22 +77,6 @@ std::string default_error_message(int status) {
   }
 }
 
-// httplib's request parsing, routing and response writing, on one request
-// the front has already read whole (process_request is protected).
-class Router final : public httplib::Server {
- public:
-  HandledRequest handle(std::string_view request, const Peer& peer, bool close_requested) {
-    HandledRequest handled;
-    BufferedStream stream(request, peer, handled.response);
-    bool connection_closed = false;
-    process_request(stream, close_requested, connection_closed, {});
-    const std::size_t head_end = handled.response.find("\r\n\r\n");
-    handled.close = close_requested || connection_closed ||
-                    handled.response.substr(0, head_end).find("\r\nConnection: close\r\n") != std::string::npos;
-    return handled;
-  }
-};
-
 FrontOptions front_options(const HttpOptions& options) {
   FrontOptions front;
   front.framing.max_body_bytes = options.max_body_bytes;
@@ -107,7 +92,7 @@ FrontOptions front_options(const HttpOptions& options) {
 struct ApiServer::Impl {
   service::Service& service;
   HttpOptions options;
-  Router router;
+  HttplibRouter router;
   ConnectionFront front;
   // The contract with the study tables' lists filled in (openapi_document.hpp).
   const std::string openapi = codec::openapi_document(kOpenApiText);

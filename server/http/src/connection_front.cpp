@@ -1,13 +1,12 @@
 #include "connection_front.hpp"
 
-#include <arpa/inet.h>
+#include "handler_pool.hpp"
+#include "listening_socket.hpp"
+
 #include <fcntl.h>
-#include <netdb.h>
-#include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
-#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -15,12 +14,8 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
-#include <condition_variable>
 #include <cstring>
-#include <deque>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -33,11 +28,6 @@ constexpr std::uint64_t kListenKey = 0;
 constexpr std::uint64_t kWakeKey = 1;
 constexpr std::size_t kReadChunkBytes = 64 * 1024;
 constexpr std::size_t kReadPerEventBytes = 1 << 20;  // then the next connection's turn
-// A request with a body larger than this is "large": at most
-// kLargeRequestsAtOnce are handled at once, so parsing big bodies cannot
-// take every pool thread or multiply the peak memory by the pool's size.
-constexpr std::size_t kLargeRequestBytes = 1 << 20;
-constexpr std::size_t kLargeRequestsAtOnce = 2;
 constexpr std::chrono::milliseconds kDeadlineSweepPeriod{100};
 constexpr std::chrono::milliseconds kLingerAfterClose{2'000};
 constexpr std::chrono::milliseconds kAcceptPauseWhenOutOfFiles{100};
@@ -71,41 +61,6 @@ struct Connection {
   std::size_t requests = 0;
 };
 
-struct Task {
-  std::uint64_t connection = 0;
-  int fd = -1;
-  std::string request;
-  Peer peer;
-  bool close_requested = false;
-};
-
-struct Done {
-  std::uint64_t connection = 0;
-  HandledRequest handled;
-  std::size_t sent = 0;  // bytes the pool thread already wrote
-};
-
-std::string address_text(const sockaddr_storage& address, int* port) {
-  char text[INET6_ADDRSTRLEN] = {};
-  if (address.ss_family == AF_INET) {
-    const auto& v4 = reinterpret_cast<const sockaddr_in&>(address);
-    inet_ntop(AF_INET, &v4.sin_addr, text, sizeof text);
-    *port = ntohs(v4.sin_port);
-  } else if (address.ss_family == AF_INET6) {
-    const auto& v6 = reinterpret_cast<const sockaddr_in6&>(address);
-    inet_ntop(AF_INET6, &v6.sin6_addr, text, sizeof text);
-    *port = ntohs(v6.sin6_port);
-  }
-  return text;
-}
-
-std::size_t connections_the_descriptor_limit_allows() {
-  rlimit limit{};
-  if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return 65'536;
-  return limit.rlim_cur > 2 * kFileDescriptorsKeptFree ? limit.rlim_cur - kFileDescriptorsKeptFree
-                                                        : limit.rlim_cur / 2;
-}
-
 }  // namespace
 
 struct ConnectionFront::Impl {
@@ -128,19 +83,14 @@ struct ConnectionFront::Impl {
   bool accepting = true;
   Clock::time_point accept_paused_until;
 
-  // The pool: tasks in, responses out (guarded by `mutex`).
-  std::mutex mutex;
-  std::condition_variable task_ready;
-  std::deque<Task> small_tasks;
-  std::deque<Task> large_tasks;
-  std::size_t large_running = 0;
-  std::vector<Done> done;
-  bool pool_stopping = false;
-  std::vector<std::thread> pool;
+  HandlerPool pool;
 
   Impl(FrontOptions o, RequestHandler h, RefusalWriter r)
-      : options(std::move(o)), handler(std::move(h)), refusal(std::move(r)) {
-    if (options.max_connections == 0) options.max_connections = connections_the_descriptor_limit_allows();
+      : options(std::move(o)),
+        handler(std::move(h)),
+        refusal(std::move(r)),
+        pool(handler, refusal, [this] { wake(); }) {
+    if (options.max_connections == 0) options.max_connections = connections_the_descriptor_limit_allows(kFileDescriptorsKeptFree);
     if (options.max_buffered_request_bytes == 0) {
       options.max_buffered_request_bytes = std::max<std::size_t>(64u << 20, 16 * options.framing.max_body_bytes);
     }
@@ -159,75 +109,6 @@ struct ConnectionFront::Impl {
   void wake() const {
     const std::uint64_t one = 1;
     [[maybe_unused]] const ssize_t n = ::write(wake_fd, &one, sizeof one);
-  }
-
-  // --- the pool ---------------------------------------------------------
-
-  void start_pool() {
-    for (unsigned i = 0; i < std::max(1u, options.handler_threads); ++i) pool.emplace_back([this] { pool_thread(); });
-  }
-
-  // Small requests first; a large one only while fewer than
-  // kLargeRequestsAtOnce are being handled.
-  bool take_task(Task& task, bool& large) {
-    if (!small_tasks.empty()) {
-      task = std::move(small_tasks.front());
-      small_tasks.pop_front();
-      large = false;
-      return true;
-    }
-    if (!large_tasks.empty() && large_running < kLargeRequestsAtOnce) {
-      task = std::move(large_tasks.front());
-      large_tasks.pop_front();
-      large = true;
-      ++large_running;
-      return true;
-    }
-    return false;
-  }
-
-  void pool_thread() {
-    for (;;) {
-      Task task;
-      bool large = false;
-      {
-        std::unique_lock lock(mutex);
-        task_ready.wait(lock, [&] { return take_task(task, large) || (pool_stopping && small_tasks.empty() && large_tasks.empty()); });
-        if (task.request.empty()) return;  // stopping, nothing left
-      }
-      Done result{task.connection, {}, 0};
-      try {
-        result.handled = handler(task.request, task.peer, task.close_requested);
-      } catch (const std::exception& e) {
-        result.handled = {refusal(500, std::string("internal error: ") + e.what(), ""), true};
-      }
-      // The response goes out from here when the socket takes it, one
-      // wake-up of the loop sooner; the loop writes what is left. Safe: while
-      // a request is handled the loop neither reads, writes nor closes its
-      // connection, and a connection has one request in a handler at a time.
-      const ssize_t n = ::send(task.fd, result.handled.response.data(), result.handled.response.size(),
-                               MSG_NOSIGNAL | MSG_DONTWAIT);
-      if (n > 0) result.sent = static_cast<std::size_t>(n);
-      {
-        std::lock_guard lock(mutex);
-        if (large) {
-          --large_running;
-          task_ready.notify_one();
-        }
-        done.push_back(std::move(result));
-      }
-      wake();
-    }
-  }
-
-  void stop_pool() {
-    {
-      std::lock_guard lock(mutex);
-      pool_stopping = true;
-    }
-    task_ready.notify_all();
-    for (std::thread& thread : pool) thread.join();
-    pool.clear();
   }
 
   // --- epoll bookkeeping ------------------------------------------------
@@ -289,7 +170,7 @@ struct ConnectionFront::Impl {
         return;
       }
       Peer peer;
-      peer.remote_ip = address_text(remote, &peer.remote_port);
+      peer.remote_ip = socket_address_text(remote, &peer.remote_port);
       if (connections.size() >= options.max_connections) {
         refuse_at_accept(fd, 503, "the server holds its maximum of " + std::to_string(options.max_connections) +
                                       " connections: retry later");
@@ -306,7 +187,7 @@ struct ConnectionFront::Impl {
       sockaddr_storage local{};
       socklen_t local_size = sizeof local;
       if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &local_size) == 0) {
-        peer.local_ip = address_text(local, &peer.local_port);
+        peer.local_ip = socket_address_text(local, &peer.local_port);
       }
       // Responses are written in one piece, but a request's reply must not
       // wait for the client's delayed ACK (Nagle).
@@ -410,7 +291,7 @@ struct ConnectionFront::Impl {
   }
 
   void dispatch(std::uint64_t id, Connection& connection, std::size_t request_bytes) {
-    Task task;
+    HandlerTask task;
     task.connection = id;
     task.fd = connection.fd;
     task.request = connection.received.substr(0, request_bytes);
@@ -429,12 +310,7 @@ struct ConnectionFront::Impl {
     ++requests_handling;
     last_activity = Clock::now();
     watch(id, connection, 0);  // nothing is read while the request is handled
-    const bool large = task.request.size() > kLargeRequestBytes;
-    {
-      std::lock_guard lock(mutex);
-      (large ? large_tasks : small_tasks).push_back(std::move(task));
-    }
-    task_ready.notify_one();
+    pool.submit(std::move(task));
   }
 
   // --- writing ----------------------------------------------------------
@@ -499,7 +375,7 @@ struct ConnectionFront::Impl {
     watch(id, connection, EPOLLIN);
   }
 
-  void on_handled(Done& result, Clock::time_point now) {
+  void on_handled(HandlerResult& result, Clock::time_point now) {
     --requests_handling;
     last_activity = now;
     const auto found = connections.find(result.connection);
@@ -511,12 +387,7 @@ struct ConnectionFront::Impl {
   void take_done(Clock::time_point now) {
     std::uint64_t count = 0;
     [[maybe_unused]] const ssize_t n = ::read(wake_fd, &count, sizeof count);
-    std::vector<Done> finished;
-    {
-      std::lock_guard lock(mutex);
-      finished.swap(done);
-    }
-    for (Done& result : finished) on_handled(result, now);
+    for (HandlerResult& result : pool.take_results()) on_handled(result, now);
   }
 
   // --- deadlines --------------------------------------------------------
@@ -579,7 +450,7 @@ struct ConnectionFront::Impl {
     wake_event.events = EPOLLIN;
     wake_event.data.u64 = kWakeKey;
     epoll_ctl(epoll_fd, EPOLL_CTL_ADD, wake_fd, &wake_event);
-    start_pool();
+    pool.start(options.handler_threads);
 
     std::array<epoll_event, 256> events;
     Clock::time_point last_sweep = Clock::now();
@@ -616,7 +487,7 @@ struct ConnectionFront::Impl {
     if (accepting) epoll_ctl(epoll_fd, EPOLL_CTL_DEL, listen_fd, nullptr);
     ::close(listen_fd);
     listen_fd = -1;
-    stop_pool();
+    pool.stop();
     take_done(Clock::now());
     std::vector<std::uint64_t> ids;
     for (const auto& [id, connection] : connections) ids.push_back(id);
@@ -630,40 +501,9 @@ ConnectionFront::ConnectionFront(FrontOptions options, RequestHandler handler, R
 ConnectionFront::~ConnectionFront() = default;
 
 int ConnectionFront::bind(const std::string& host, int port) {
-  addrinfo hints{};
-  hints.ai_family = AF_UNSPEC;
-  hints.ai_socktype = SOCK_STREAM;
-  hints.ai_flags = AI_PASSIVE;
-  addrinfo* found = nullptr;
-  const std::string service = std::to_string(port);
-  if (const int error = getaddrinfo(host.c_str(), service.c_str(), &hints, &found); error != 0) {
-    throw std::runtime_error("cannot listen on " + host + ":" + service + ": " + gai_strerror(error));
-  }
-  std::string failure = "no address";
-  for (const addrinfo* address = found; address != nullptr; address = address->ai_next) {
-    const int fd = ::socket(address->ai_family, address->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, address->ai_protocol);
-    if (fd < 0) continue;
-    // SO_REUSEADDR only (a restart may rebind at once), never SO_REUSEPORT,
-    // which would let a second server take half of this one's connections.
-    const int yes = 1;
-    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    if (::bind(fd, address->ai_addr, address->ai_addrlen) == 0 && ::listen(fd, SOMAXCONN) == 0) {
-      impl_->listen_fd = fd;
-      break;
-    }
-    failure = std::strerror(errno);
-    ::close(fd);
-  }
-  freeaddrinfo(found);
-  if (impl_->listen_fd < 0) {
-    throw std::runtime_error("cannot listen on " + host + ":" + service + " (" + failure + ")");
-  }
-  sockaddr_storage bound{};
-  socklen_t bound_size = sizeof bound;
-  getsockname(impl_->listen_fd, reinterpret_cast<sockaddr*>(&bound), &bound_size);
-  int bound_port = 0;
-  address_text(bound, &bound_port);
-  return bound_port;
+  const ListeningSocket socket = listen_on(host, port);
+  impl_->listen_fd = socket.fd;
+  return socket.port;
 }
 
 void ConnectionFront::run() { impl_->run(); }

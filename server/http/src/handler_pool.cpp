@@ -1,0 +1,94 @@
+#include "handler_pool.hpp"
+
+#include <sys/socket.h>
+
+#include <algorithm>
+
+namespace floatarm::server::http {
+
+void HandlerPool::start(unsigned threads) {
+  for (unsigned i = 0; i < std::max(1u, threads); ++i) threads_.emplace_back([this] { run_thread(); });
+}
+
+void HandlerPool::submit(HandlerTask task) {
+  const bool large = task.request.size() > kLargeRequestBytes;
+  {
+    std::lock_guard lock(mutex_);
+    (large ? large_tasks_ : small_tasks_).push_back(std::move(task));
+  }
+  task_ready_.notify_one();
+}
+
+std::vector<HandlerResult> HandlerPool::take_results() {
+  std::vector<HandlerResult> results;
+  std::lock_guard lock(mutex_);
+  results.swap(results_);
+  return results;
+}
+
+void HandlerPool::stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  task_ready_.notify_all();
+  for (std::thread& thread : threads_) thread.join();
+  threads_.clear();
+}
+
+bool HandlerPool::take_task(HandlerTask& task, bool& large) {
+  if (!small_tasks_.empty()) {
+    task = std::move(small_tasks_.front());
+    small_tasks_.pop_front();
+    large = false;
+    return true;
+  }
+  if (!large_tasks_.empty() && large_running_ < kLargeRequestsAtOnce) {
+    task = std::move(large_tasks_.front());
+    large_tasks_.pop_front();
+    large = true;
+    ++large_running_;
+    return true;
+  }
+  return false;
+}
+
+void HandlerPool::run_thread() {
+  for (;;) {
+    HandlerTask task;
+    bool large = false;
+    {
+      std::unique_lock lock(mutex_);
+      bool taken = false;
+      task_ready_.wait(lock, [&] {
+        taken = take_task(task, large);
+        return taken || (stopping_ && small_tasks_.empty() && large_tasks_.empty());
+      });
+      if (!taken) return;  // stopping, nothing left
+    }
+    HandlerResult result{task.connection, {}, 0};
+    try {
+      result.handled = handler_(task.request, task.peer, task.close_requested);
+    } catch (const std::exception& e) {
+      result.handled = {refusal_(500, std::string("internal error: ") + e.what(), ""), true};
+    }
+    // The response goes out from here when the socket takes it, one wake-up
+    // of the loop sooner; the loop writes what is left. Safe: while a
+    // request is handled the loop neither reads, writes nor closes its
+    // connection, and a connection has one request in a handler at a time.
+    const ssize_t n =
+        ::send(task.fd, result.handled.response.data(), result.handled.response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (n > 0) result.sent = static_cast<std::size_t>(n);
+    {
+      std::lock_guard lock(mutex_);
+      if (large) {
+        --large_running_;
+        task_ready_.notify_one();
+      }
+      results_.push_back(std::move(result));
+    }
+    wake_();
+  }
+}
+
+}  // namespace floatarm::server::http
