@@ -75,14 +75,15 @@ std::string default_web_root() {
 // used again), and serves blocks over 128 KiB–32 MiB by mmap/munmap. Every
 // request and every job allocates and frees about that much, so the server
 // paid a madvise (a TLB shootdown across cores) per request: strace counted
-// 1.1 per submission. Keeping up to 16 MiB free per heap and mapping only
-// blocks over 4 MiB removed them: 32-client p99 15 -> 9.3 ms, throughput +16 %
-// (docs/benchmarks.md, "HTTP API"). The cost is at most 16 MiB of retained
-// free memory per malloc arena (glibc makes up to 8 per core).
+// 1.1 per submission. Keeping up to 4 MiB free per heap and mapping blocks
+// over 1 MiB removes them for ordinary requests (docs/benchmarks.md, "HTTP
+// API"), and bounds what the arenas keep (glibc makes up to 8 per core): 16
+// MiB per heap kept 128 MiB after a burst of big bodies (docs/benchmarks.md,
+// "Issue 12"), for no measurable latency gain over 4 MiB.
 void keep_freed_memory_for_reuse() {
 #ifdef __GLIBC__
-  mallopt(M_TRIM_THRESHOLD, 16 << 20);
-  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  mallopt(M_TRIM_THRESHOLD, 4 << 20);
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
 #endif
 }
 
@@ -115,7 +116,6 @@ int run(const ParsedArguments& args) {
   options.max_connections_per_client =
       parse_count(args, "--max-connections-per-client", options.max_connections_per_client, 1, 1'000'000);
   options.allowed_hosts = comma_list(args.value("--allowed-host"));
-  options.when_idle = give_freed_memory_back;
   if (const auto token = args.value("--token")) {
     options.token = *token;
   } else if (const char* env = std::getenv("FLOATARM_TOKEN")) {
@@ -134,6 +134,10 @@ int run(const ParsedArguments& args) {
 
   const std::unique_ptr<store::Store> store = store::open_store(db);
   service::Service service(*store, limits);
+  options.when_idle = [&service] {
+    service.release_idle_memory();
+    give_freed_memory_back();
+  };
   http::ApiServer api(service, options);
   const int port = api.bind();
   const store::RecoveryReport recovered = service.start();

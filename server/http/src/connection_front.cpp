@@ -294,7 +294,14 @@ struct ConnectionFront::Impl {
     HandlerTask task;
     task.connection = id;
     task.fd = connection.fd;
-    task.request = connection.received.substr(0, request_bytes);
+    // The whole buffer is one request (the common case, a big body's too):
+    // moved, not copied.
+    if (request_bytes == connection.received.size()) {
+      task.request = std::move(connection.received);
+      connection.received.clear();
+    } else {
+      task.request = connection.received.substr(0, request_bytes);
+    }
     task.peer = connection.peer;
     task.close_requested = ++connection.requests >= options.max_requests_per_connection ||
                            stopping.load(std::memory_order_relaxed);

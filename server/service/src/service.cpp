@@ -92,6 +92,8 @@ store::RecoveryReport Service::start() {
 
 void Service::stop() { pool_.stop(); }
 
+void Service::release_idle_memory() { store_.release_idle_memory(); }
+
 codec::Submitted Service::admitted(const store::Admission& admission,
                                    const std::optional<store::IdempotencyKey>& key,
                                    const std::string& collection, std::uint64_t units,

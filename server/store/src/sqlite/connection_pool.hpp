@@ -2,6 +2,8 @@
 // Connections to one file, one per concurrently calling thread: a SQLite
 // connection must not be used by two threads at once (opened NOMUTEX), and
 // opening one per call would redo the pragmas and lose the statement cache.
+#include <sqlite3.h>
+
 #include <memory>
 #include <mutex>
 #include <string>
@@ -30,6 +32,21 @@ class ConnectionPool {
     ConnectionPool& pool_;
     std::unique_ptr<sqlite::Connection> connection_;
   };
+
+  // Idle connections past `kept` are closed, and the kept ones give back
+  // their page caches: a burst of concurrent readers opens one connection
+  // each, and each fills up to its cache_size on use.
+  void release_idle_memory(std::size_t kept) {
+    std::vector<std::unique_ptr<sqlite::Connection>> closing;
+    {
+      std::lock_guard lock(mutex_);
+      while (idle_.size() > kept) {
+        closing.push_back(std::move(idle_.back()));
+        idle_.pop_back();
+      }
+      for (const auto& connection : idle_) sqlite3_db_release_memory(connection->handle());
+    }
+  }
 
   // An idle connection, or a new one when every connection is in use.
   Lease acquire() {

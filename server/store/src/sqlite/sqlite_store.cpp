@@ -115,4 +115,8 @@ std::uint64_t SqliteStore::running_units() {
   return query->column_uint64(0);
 }
 
+// Two idle connections stay open (a reader and a submitter need not reopen
+// theirs after a pause); the rest close.
+void SqliteStore::release_idle_memory() { impl_->pool.release_idle_memory(2); }
+
 }  // namespace floatarm::server::store

@@ -30,6 +30,8 @@ class Service {
   // Puts rows a previous process left running back in the queue, then starts the workers.
   store::RecoveryReport start();
   void stop();
+  // While no request arrives: the store's rebuildable memory goes back.
+  void release_idle_memory();
 
   // With an Idempotency-Key (docs/api.md, "Idempotent submissions"): a
   // retry of the same request under the key returns the first one's resource

@@ -30,6 +30,7 @@ class SqliteStore final : public Store {
   RecoveryReport recover(int max_attempts) override;
   std::uint64_t queued_units() override;
   std::uint64_t running_units() override;
+  void release_idle_memory() override;
 
   std::optional<KeyUse> key_use(const std::string& key, TimeMs ttl_ms) override;
 

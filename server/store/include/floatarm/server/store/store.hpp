@@ -47,6 +47,10 @@ class Store {
   virtual std::uint64_t queued_units() = 0;
   virtual std::uint64_t running_units() = 0;
 
+  // Called while the server is idle: memory the store can rebuild on use
+  // (page caches, spare connections) is given back. Never loses data.
+  virtual void release_idle_memory() {}
+
   // -- submissions: admit_job, admit_sweep, admit_study
   // Each queues its unit unless the queue would then hold more than
   // `queue_limit` units, counted in the transaction that inserts it, so
