@@ -55,7 +55,12 @@ gtest_discover_tests(floatarm_http_tests DISCOVERY_TIMEOUT 60)
 # another test's server on the same cores would be measured with them.
 file(GLOB FLOATARM_API_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.cpp)
 set(FLOATARM_API_LOAD_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/api/slow_clients_test.cpp)
-list(REMOVE_ITEM FLOATARM_API_TESTS ${FLOATARM_API_LOAD_TESTS})
+list(REMOVE_ITEM FLOATARM_API_TESTS ${FLOATARM_API_LOAD_TESTS} ${CMAKE_CURRENT_SOURCE_DIR}/api/memory_bound_test.cpp)
+# The memory bounds hold for glibc's allocator; a sanitizer's keeps freed
+# memory in quarantine by design, so they are built without sanitizers only.
+if(NOT FLOATARM_SANITIZE)
+  list(APPEND FLOATARM_API_LOAD_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/api/memory_bound_test.cpp)
+endif()
 if(FLOATARM_API_TESTS)
   # SQLite: the durability tests read which points a stopped server holds from its file.
   find_package(SQLite3 REQUIRED)

@@ -7,7 +7,8 @@
 namespace floatarm::server::http {
 
 void HandlerPool::start(unsigned threads) {
-  for (unsigned i = 0; i < std::max(1u, threads); ++i) threads_.emplace_back([this] { run_thread(); });
+  for (unsigned i = 0; i < std::max(1u, threads); ++i) threads_.emplace_back([this] { run_thread(false); });
+  for (std::size_t i = 0; i < kLargeRequestsAtOnce; ++i) threads_.emplace_back([this] { run_thread(true); });
 }
 
 void HandlerPool::submit(HandlerTask task) {
@@ -16,7 +17,7 @@ void HandlerPool::submit(HandlerTask task) {
     std::lock_guard lock(mutex_);
     (large ? large_tasks_ : small_tasks_).push_back(std::move(task));
   }
-  task_ready_.notify_one();
+  (large ? large_ready_ : small_ready_).notify_one();
 }
 
 std::vector<HandlerResult> HandlerPool::take_results() {
@@ -31,40 +32,23 @@ void HandlerPool::stop() {
     std::lock_guard lock(mutex_);
     stopping_ = true;
   }
-  task_ready_.notify_all();
+  small_ready_.notify_all();
+  large_ready_.notify_all();
   for (std::thread& thread : threads_) thread.join();
   threads_.clear();
 }
 
-bool HandlerPool::take_task(HandlerTask& task, bool& large) {
-  if (!small_tasks_.empty()) {
-    task = std::move(small_tasks_.front());
-    small_tasks_.pop_front();
-    large = false;
-    return true;
-  }
-  if (!large_tasks_.empty() && large_running_ < kLargeRequestsAtOnce) {
-    task = std::move(large_tasks_.front());
-    large_tasks_.pop_front();
-    large = true;
-    ++large_running_;
-    return true;
-  }
-  return false;
-}
-
-void HandlerPool::run_thread() {
+void HandlerPool::run_thread(bool large_lane) {
+  std::deque<HandlerTask>& tasks = large_lane ? large_tasks_ : small_tasks_;
+  std::condition_variable& ready = large_lane ? large_ready_ : small_ready_;
   for (;;) {
     HandlerTask task;
-    bool large = false;
     {
       std::unique_lock lock(mutex_);
-      bool taken = false;
-      task_ready_.wait(lock, [&] {
-        taken = take_task(task, large);
-        return taken || (stopping_ && small_tasks_.empty() && large_tasks_.empty());
-      });
-      if (!taken) return;  // stopping, nothing left
+      ready.wait(lock, [&] { return !tasks.empty() || stopping_; });
+      if (tasks.empty()) return;  // stopping, nothing left
+      task = std::move(tasks.front());
+      tasks.pop_front();
     }
     HandlerResult result{task.connection, {}, 0};
     try {
@@ -81,10 +65,6 @@ void HandlerPool::run_thread() {
     if (n > 0) result.sent = static_cast<std::size_t>(n);
     {
       std::lock_guard lock(mutex_);
-      if (large) {
-        --large_running_;
-        task_ready_.notify_one();
-      }
       results_.push_back(std::move(result));
     }
     wake_();

@@ -1,9 +1,12 @@
 #pragma once
 // The threads that handle whole requests for the connection front
-// (connection_front.hpp): tasks in, responses out. Small requests go first;
-// a request over kLargeRequestBytes waits while kLargeRequestsAtOnce large
-// ones are being handled, so big bodies can neither take every thread nor
-// multiply the peak memory by the pool's size.
+// (connection_front.hpp): tasks in, responses out. A request over
+// kLargeRequestBytes (256 KiB: 10 000 heuristics points, a 5 MB answer; a 6 MB
+// sweep body) goes to one of kLargeRequestsAtOnce threads of its own, the rest
+// to the others. Big bodies therefore never hold the threads the small
+// requests need, at most two are handled at once, and what they allocate
+// stays in those two threads' malloc arenas: spread over every thread's arena,
+// twenty 5 MB answers left 400 MB resident until the next trim.
 
 #include <condition_variable>
 #include <cstddef>
@@ -19,7 +22,7 @@
 
 namespace floatarm::server::http {
 
-inline constexpr std::size_t kLargeRequestBytes = 1 << 20;
+inline constexpr std::size_t kLargeRequestBytes = 256 << 10;
 inline constexpr std::size_t kLargeRequestsAtOnce = 2;
 
 struct HandlerTask {
@@ -51,17 +54,16 @@ class HandlerPool {
   void stop();  // handles what was submitted, then joins
 
  private:
-  bool take_task(HandlerTask& task, bool& large);
-  void run_thread();
+  void run_thread(bool large_lane);
 
   RequestHandler& handler_;
   RefusalWriter& refusal_;
   std::function<void()> wake_;
   std::mutex mutex_;
-  std::condition_variable task_ready_;
+  std::condition_variable small_ready_;
+  std::condition_variable large_ready_;
   std::deque<HandlerTask> small_tasks_;
   std::deque<HandlerTask> large_tasks_;
-  std::size_t large_running_ = 0;
   std::vector<HandlerResult> results_;
   bool stopping_ = false;
   std::vector<std::thread> threads_;
