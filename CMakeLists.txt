@@ -21,6 +21,10 @@ option(FLOATARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FLOATARM_WITH_MUJOCO "Build the MuJoCo cross-checks and reference benchmarks" ON)
 option(FLOATARM_BROWSER_TESTS "Run the dashboard's browser tests (node, playwright-core, /usr/bin/chromium)" ON)
 set(FLOATARM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+# The libFuzzer targets of tests/fuzz (docs/fuzzing.md): clang only, in a build
+# folder of their own, which builds `floatarm_fuzz` (the targets and the
+# libraries they link), not the whole project.
+option(FLOATARM_FUZZ "Build the libFuzzer targets (clang; everything under ASan/UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FLOATARM_WERROR)
@@ -29,6 +33,19 @@ endif()
 if(FLOATARM_SANITIZE)
   add_compile_options(-fsanitize=${FLOATARM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${FLOATARM_SANITIZE})
+endif()
+if(FLOATARM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FLOATARM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(FLOATARM_SANITIZE)
+    message(FATAL_ERROR "FLOATARM_FUZZ sets its own sanitizers; leave FLOATARM_SANITIZE empty")
+  endif()
+  # Libraries get the fuzzer's coverage instrumentation without its main();
+  # the targets link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -45,6 +62,10 @@ if(FLOATARM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(FLOATARM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(FLOATARM_BUILD_BENCH)
