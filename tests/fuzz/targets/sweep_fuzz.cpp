@@ -1,0 +1,15 @@
+// codec::decode_sweep_submission (a sweep's body, POST /api/v1/sweeps, and
+// `floatarm sweep`'s file) and codec::decode_sweep (the stored form).
+// Property: refusals are ParseError or SpecError only, the stored form of an
+// accepted sweep decodes, and encoding it again gives the same document.
+#include "floatarm/server/codec/sweep_documents.hpp"
+#include "fuzz_support.hpp"
+
+namespace codec = floatarm::server::codec;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  floatarm::fuzz::check_round_trip(
+      floatarm::fuzz::as_text(data, size), codec::decode_sweep_submission,
+      codec::encode_sweep, codec::decode_sweep);
+  return 0;
+}
