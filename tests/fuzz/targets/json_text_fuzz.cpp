@@ -1,0 +1,19 @@
+// codec::parse_json, the strict parser under every decoder (depth limit,
+// duplicate members, byte positions), and codec::format_json, the CLI's
+// output. Property: refusals are ParseError or SpecError (a duplicate member)
+// only, and the formatted text of a parsed document parses to a document
+// that formats the same.
+#include <string>
+#include <string_view>
+
+#include "floatarm/server/codec/json_text.hpp"
+#include "fuzz_support.hpp"
+
+namespace codec = floatarm::server::codec;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  floatarm::fuzz::check_round_trip(
+      floatarm::fuzz::as_text(data, size), codec::parse_json,
+      [](const codec::Json& value) { return codec::format_json(value); }, codec::parse_json, {});
+  return 0;
+}
