@@ -2,9 +2,10 @@
 # The test command (README): installs what the project needs (Debian packages,
 # the pinned npm packages, the dashboard build), builds with warnings as
 # errors, runs every test (the C++ suites, the API against a real `floatarm
-# serve`, the dashboard in headless Chromium), then rebuilds under
-# AddressSanitizer and UndefinedBehaviorSanitizer and runs every C++ and API
-# test again.
+# serve`, the dashboard in headless Chromium), runs each libFuzzer target of
+# tests/fuzz for 30 s on its seed corpus (docs/fuzzing.md), then rebuilds
+# under AddressSanitizer and UndefinedBehaviorSanitizer and runs every C++ and
+# API test again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +20,11 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFLOATARM_WERROR=ON > /dev/null
 cmake --build build -j"$jobs"
 echo "== release tests"
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+echo "== fuzz targets (clang, libFuzzer + ASan/UBSan; 30 s each on the seed corpus)"
+fuzz_started=$(date +%s)
+FUZZ_JOBS="$jobs" bash scripts/fuzz.sh --time 30
+echo "== fuzz stage took $(( $(date +%s) - fuzz_started )) s"
 
 echo "== sanitizer build (address,undefined)"
 # -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of
