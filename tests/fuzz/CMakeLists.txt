@@ -30,3 +30,10 @@ floatarm_fuzz_target(study targets/study_fuzz.cpp)
 floatarm_fuzz_target(heuristics targets/heuristics_fuzz.cpp)
 floatarm_fuzz_target(dynamics_input targets/dynamics_input_fuzz.cpp)
 floatarm_fuzz_target(open_loop_input targets/open_loop_input_fuzz.cpp)
+
+# The HTTP front's own parsing (server/http): the query string, and bytes as a
+# connection sends them through the framing, httplib's parser and router and
+# the request guards (their headers are the front's private ones).
+floatarm_fuzz_target(query targets/query_fuzz.cpp LINK floatarm_http)
+floatarm_fuzz_target(http_request targets/http_request_fuzz.cpp LINK floatarm_http)
+target_include_directories(fuzz_http_request PRIVATE ${PROJECT_SOURCE_DIR}/server/http/src)
