@@ -44,6 +44,13 @@ TEST(Query, ABadEscapeOrARepeatedNameIsRefused) {
   EXPECT_EQ(field_of_error([] { parse_query("/x?limit=1&limit=2"); }), "limit");
 }
 
+TEST(Query, AParameterWithoutANameIsRefused) {
+  // Found by tests/fuzz's query target: "=1&=2" was "given twice", naming "".
+  EXPECT_EQ(field_of_error([] { parse_query("/x?=1"); }), "query");
+  EXPECT_EQ(field_of_error([] { parse_query("/x?=1&=2"); }), "query");
+  EXPECT_EQ(field_of_error([] { parse_query("/x?=%zz"); }), "query");
+}
+
 TEST(Query, AnUnknownNameIsRefusedByName) {
   EXPECT_EQ(field_of_error([] { check_query_names(request_for("/jobs?limt=5"), {"state", "limit", "offset"}); }),
             "limt");

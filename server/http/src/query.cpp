@@ -81,7 +81,12 @@ std::map<std::string, std::string> parse_query(std::string_view target) {
         decode_component(equals == std::string_view::npos ? std::string_view() : pair.substr(equals + 1));
     if (!name || !value) {
       const std::string written = shown(pair.substr(0, equals));
-      throw ServiceError(ErrorKind::Malformed, written + ": a bad percent-escape in the query", written);
+      const std::string field = written.empty() ? "query" : written;
+      throw ServiceError(ErrorKind::Malformed, field + ": a bad percent-escape in the query", field);
+    }
+    if (name->empty()) {
+      throw ServiceError(ErrorKind::Malformed, "query: a parameter without a name (\"=" + shown(*value) + "\")",
+                         "query");
     }
     if (!parameters.emplace(*name, *value).second) {
       throw ServiceError(ErrorKind::Malformed, shown(*name) + ": given twice in the query", shown(*name));

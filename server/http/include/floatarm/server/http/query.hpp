@@ -1,6 +1,7 @@
 #pragma once
 // Query parameters read strictly from the raw request target: a name the
-// endpoint does not take, a name given twice, a bad percent-escape or a value
+// endpoint does not take, a name given twice, no name ("?=1", field
+// "query"), a bad percent-escape or a value
 // that is not a number is Malformed (400); a value out of range or an unknown
 // state is Invalid (422). Each error names the parameter as the user wrote it.
 // A value keeps every byte after the first '=': "?limit=abc=2" is the value
