@@ -12,8 +12,10 @@
 namespace codec = floatarm::server::codec;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // With its default limits (ParseLimits{}), as every decoder but a submission's.
+  const auto parse = [](std::string_view text) { return codec::parse_json(text); };
   floatarm::fuzz::check_round_trip(
-      floatarm::fuzz::as_text(data, size), codec::parse_json,
-      [](const codec::Json& value) { return codec::format_json(value); }, codec::parse_json, {});
+      floatarm::fuzz::as_text(data, size), parse,
+      [](const codec::Json& value) { return codec::format_json(value); }, parse, {});
   return 0;
 }
