@@ -174,8 +174,15 @@ TEST(RequestLimits, ARefusedMillionTargetBodyPeaksAtAFractionOfItsDom) {
               refused_kb);
   ASSERT_GT(whole_kb, 0);
   ASSERT_GE(refused_kb, 0);
-  // 1e5 of the 1e6 targets are built before the refusal.
-  EXPECT_LT(refused_kb, 32 * 1024);
+  // 1e5 of the 1e6 targets are built before the refusal. Under
+  // AddressSanitizer every block carries redzones and freed ones wait in
+  // quarantine, so the same allocations take more.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr long kRefusedPeakBoundKb = 64 * 1024;
+#else
+  constexpr long kRefusedPeakBoundKb = 32 * 1024;
+#endif
+  EXPECT_LT(refused_kb, kRefusedPeakBoundKb);
   EXPECT_LT(refused_kb * 5, whole_kb);
 }
 
