@@ -19,6 +19,7 @@ option(FLOATARM_WERROR "Treat warnings as errors" OFF)
 option(FLOATARM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLOATARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(FLOATARM_WITH_MUJOCO "Build the MuJoCo cross-checks and reference benchmarks" ON)
+option(FLOATARM_WITH_POSTGRESQL "Build the PostgreSQL store backend (libpq) for many machines" ON)
 option(FLOATARM_BROWSER_TESTS "Run the dashboard's browser tests (node, playwright-core, /usr/bin/chromium)" ON)
 set(FLOATARM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 # The libFuzzer targets of tests/fuzz (docs/fuzzing.md): clang only, in a build

@@ -23,14 +23,26 @@ function(floatarm_without_json target)
   target_compile_definitions(${target} PRIVATE INCLUDE_NLOHMANN_JSON_HPP_ INCLUDE_NLOHMANN_JSON_FWD_HPP_)
 endfunction()
 
-# floatarm_store: the store of `floatarm serve`, one interface (store.hpp) and
-# its backends (src/sqlite/: SQLite); every SQL statement lives here.
+# floatarm_store: the store of `floatarm serve` and `floatarm worker`, one
+# interface (store.hpp) and its backends (src/sqlite/: SQLite, the embedded
+# default; src/postgresql/: PostgreSQL over libpq, for many machines); every
+# SQL statement lives here.
 find_package(SQLite3 REQUIRED)
 file(GLOB FLOATARM_STORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/store/src/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/store/src/sqlite/*.cpp)
+if(FLOATARM_WITH_POSTGRESQL)
+  find_package(PostgreSQL REQUIRED)
+  file(GLOB FLOATARM_POSTGRESQL_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/store/src/postgresql/*.cpp)
+  list(APPEND FLOATARM_STORE_SOURCES ${FLOATARM_POSTGRESQL_SOURCES})
+endif()
 add_library(floatarm_store STATIC ${FLOATARM_STORE_SOURCES})
 target_include_directories(floatarm_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/store/include)
 target_link_libraries(floatarm_store PUBLIC SQLite::SQLite3 Threads::Threads)
+if(FLOATARM_WITH_POSTGRESQL)
+  target_link_libraries(floatarm_store PRIVATE PostgreSQL::PostgreSQL)
+  target_compile_definitions(floatarm_store PUBLIC FLOATARM_WITH_POSTGRESQL)
+endif()
 
 # floatarm_service: jobs, sweeps and studies over the store, the worker pool.
 file(GLOB FLOATARM_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/src/*.cpp)

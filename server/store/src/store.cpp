@@ -3,8 +3,13 @@
 #include "floatarm/server/store/store.hpp"
 
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "floatarm/server/store/sqlite_store.hpp"
+#ifdef FLOATARM_WITH_POSTGRESQL
+#include "floatarm/server/store/postgres_store.hpp"
+#endif
 
 namespace floatarm::server::store {
 
@@ -25,14 +30,34 @@ std::vector<EvaluationRow> Store::evaluations(std::int64_t study_id) {
   return evaluations_after(study_id, -1, std::numeric_limits<std::uint64_t>::max());
 }
 
+std::optional<PointRow> Store::claim_point(std::int64_t sweep_id, const std::string& worker) {
+  std::vector<PointRow> claimed = claim_points(sweep_id, worker, 1);
+  if (claimed.empty()) return std::nullopt;
+  return std::move(claimed.front());
+}
+
 std::vector<PointRow> Store::finished_points(std::int64_t sweep_id) {
   std::vector<PointRow> rows;
   visit_finished_points(sweep_id, [&](const PointRow& row) { rows.push_back(row); });
   return rows;
 }
 
-std::unique_ptr<Store> open_store(const std::string& location) {
-  return std::make_unique<SqliteStore>(location);
+bool postgresql_supported() {
+#ifdef FLOATARM_WITH_POSTGRESQL
+  return true;
+#else
+  return false;
+#endif
+}
+
+std::unique_ptr<Store> open_store(const std::string& location, const StoreOptions& options) {
+  const StoreLocation parsed = parse_store_location(location);
+#ifdef FLOATARM_WITH_POSTGRESQL
+  if (parsed.kind == StoreLocation::Kind::Postgresql) {
+    return std::make_unique<PostgresStore>(parsed, options);
+  }
+#endif
+  return std::make_unique<SqliteStore>(parsed.text, options);
 }
 
 }  // namespace floatarm::server::store

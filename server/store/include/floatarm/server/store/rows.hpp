@@ -44,11 +44,23 @@ struct UnitRow {
   TimeMs created_ms = 0, started_ms = 0, finished_ms = 0;
   int attempts = 0;    // claims so far
   std::string worker;  // who holds or last held it ("" before the first claim)
+  TimeMs lease_expires_ms = 0;  // running: when its lease passes (database clock); else 0
   bool cancel_requested = false;
   std::string error;        // failed: why
   std::string error_field;  // failed with a SpecError: its field
   std::string result_json;  // once finished (a job: succeeded; a study: also cancelled)
 };
+
+// Which claim holds a running unit: the worker that claimed it and the
+// attempt its claim counted. Finishing and releasing are fenced on both.
+struct Claim {
+  std::string worker;
+  int attempt = 0;
+};
+template <class Row>
+Claim claim_of(const Row& claimed) {
+  return Claim{claimed.worker, claimed.attempts};
+}
 
 // How a worker's run of a unit ended.
 struct UnitOutcome {
@@ -132,6 +144,7 @@ struct PointRow {
   State state = State::Queued;
   int attempts = 0;
   std::string worker;
+  TimeMs lease_expires_ms = 0;  // running: when its lease passes; else 0
   NewPoint point;
   std::string error, error_field;  // failed
   std::string result_json;         // succeeded: the scenario's whole result (no trajectory)
@@ -142,6 +155,7 @@ struct PointRow {
 
 struct PointOutcome {
   std::uint64_t index = 0;
+  int attempt = 0;  // of the claim that ran it (PointRow::attempts at the claim)
   State state = State::Succeeded;  // Succeeded or Failed
   std::string error, error_field;
   std::string result_json;  // succeeded
@@ -179,7 +193,43 @@ struct EvaluationRow {
   std::string message;
 };
 
-// ---------------------------------------------------------------- recovery
+// ---------------------------------------------------------------- processes and leases
+// A process that claims work (`floatarm serve` with workers, `floatarm
+// worker`). Its id is unique across machines and restarts: "host/pid/start"
+// with the start in ms since the epoch (process_identity.cpp); each of its
+// worker threads claims as "<id>#<k>".
+struct ProcessInfo {
+  std::string id;
+  std::string host;
+  std::int64_t pid = 0;
+  TimeMs started_ms = 0;
+  std::string role;      // "serve" or "worker"
+  unsigned threads = 0;  // worker threads
+  std::string version;
+};
+
+struct ProcessRow : ProcessInfo {
+  TimeMs heartbeat_ms = 0;  // last heartbeat (database clock)
+  TimeMs stopped_ms = 0;    // a clean stop; 0 while it runs (or died without one)
+  std::uint64_t jobs_held = 0, points_held = 0, studies_held = 0;  // running under its workers
+};
+
+enum class UnitKind { Job, Point, Study };
+
+// A running unit a process renews the lease of.
+struct HeldUnit {
+  UnitKind kind = UnitKind::Job;
+  std::int64_t id = 0;      // the job, study or sweep
+  std::uint64_t index = 0;  // a point's index in its sweep
+  Claim claim;
+};
+
+struct LeaseStatus {
+  bool held = false;              // still running under that claim (renewed)
+  bool cancel_requested = false;  // of the unit (a point: of its sweep)
+};
+
+// What expire_leases moved.
 struct RecoveryReport {
   std::uint64_t jobs_requeued = 0, jobs_abandoned = 0;
   std::uint64_t points_requeued = 0, points_abandoned = 0;

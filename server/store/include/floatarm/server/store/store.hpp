@@ -1,18 +1,32 @@
 #pragma once
-// The durable store of `floatarm serve` (docs/api.md, "Storage"): jobs, sweeps
-// with one row per point, studies with one row per evaluation. This is the
-// interface every storage backend implements (SQLite today: sqlite_store.hpp);
-// the service and HTTP layers see only this header and rows.hpp, never SQL.
+// The durable store of `floatarm serve` and `floatarm worker` (docs/api.md,
+// "Storage"): jobs, sweeps with one row per point, studies with one row per
+// evaluation, the processes that run them and their leases. This is the
+// interface every storage backend implements (SQLite: sqlite_store.hpp;
+// PostgreSQL: postgres_store.hpp); the service and HTTP layers see only this
+// header and rows.hpp, never SQL. tests/store runs one contract suite against
+// every backend.
 //
 // The contract every backend keeps:
 // - Threads: safe to use from any number of threads at once.
 // - Atomicity: every call that writes happens whole or not at all, and a call
 //   that returns has made its write durable.
+// - Processes: any number of processes on any number of machines may share
+//   one store (PostgreSQL; SQLite: processes on one machine sharing a file).
 // - States (rows.hpp): a claim moves the oldest queued unit to running under
 //   the claiming worker in one atomic step, so two workers never hold the same
-//   unit. Finishing is idempotent: a unit that is no longer `running` under
-//   that worker is not changed (a worker that lost its unit after a restart
-//   cannot overwrite the new attempt, and a point never ends twice).
+//   unit. The claim counts an attempt and takes a lease of
+//   StoreOptions::lease_ms, measured by the database's clock (never the
+//   caller's), which the holder renews (renew_leases) while it runs.
+// - Fencing: finishing and releasing name the Claim (worker and attempt) and
+//   change the row only while it is `running` under that same claim, checked
+//   in the transaction that writes the outcome. A worker that was paused past
+//   its lease and wakes up cannot overwrite the attempt that replaced it, and
+//   a unit never ends twice.
+// - Leases: a running unit whose lease has passed is queued again with its
+//   attempt counted, or failed with the reason once it has had max_attempts
+//   (expire_leases, which any process may call at any time; each row moves
+//   once).
 // - Cancels: a queued unit is cancelled at once; a running one is marked
 //   cancel_requested and its worker's finish ends it cancelled (a job drops
 //   its outcome; a study's run sees the request and stops); a final one is a
@@ -34,14 +48,36 @@ class Store {
  public:
   virtual ~Store() = default;
 
-  // Where the data lives, for messages (a file path).
+  // Where the data lives, for messages: a file path, or a PostgreSQL URI
+  // with any password replaced by "***" (never a secret).
   virtual std::string location() const = 0;
   virtual int schema_version() const = 0;
+  // The backend's name: "sqlite" or "postgresql".
+  virtual std::string backend() const = 0;
+  // The lease a claim takes (StoreOptions::lease_ms).
+  virtual TimeMs lease_ms() const = 0;
 
-  // Rows left `running` by a process that stopped: queued again (the attempt
-  // stays counted), or failed with "abandoned after N attempts" once
-  // attempts >= max_attempts. Sweeps and studies with nothing left become final.
-  virtual RecoveryReport recover(int max_attempts) = 0;
+  // -- processes and leases
+  // A process that will claim work announces itself (a new row, or its row
+  // again after a reconnect); its heartbeat is stamped with the database's clock.
+  virtual void register_process(const ProcessInfo& process) = 0;
+  // A clean stop: the row stays (for the API) with stopped_ms set.
+  virtual void unregister_process(const std::string& process_id) = 0;
+  // The process's heartbeat, and each held unit's lease renewed for another
+  // lease_ms, in one transaction. One answer per held unit, in order: whether
+  // the claim still holds it (false: its lease passed and it was taken back,
+  // or it ended; the caller stops that run and writes nothing) and whether a
+  // cancel was requested (seen here by every process that holds a unit of it).
+  virtual std::vector<LeaseStatus> renew_leases(const std::string& process_id,
+                                                const std::vector<HeldUnit>& held) = 0;
+  // Running units whose lease passed (database clock): queued again with the
+  // attempt counted, or failed with "lease expired after N attempts (last
+  // held by W)" once attempts >= max_attempts; a unit whose cancel was
+  // requested ends cancelled instead. Sweeps and studies with nothing left
+  // become final. Any process may call it at any time; each row moves once.
+  virtual RecoveryReport expire_leases(int max_attempts) = 0;
+  // Processes newest first, each with the units it holds now.
+  virtual std::vector<ProcessRow> processes(bool include_stopped) = 0;
 
   // Units waiting: queued jobs + queued points + queued studies.
   virtual std::uint64_t queued_units() = 0;
@@ -70,10 +106,9 @@ class Store {
                               const std::optional<IdempotencyKey>& key = std::nullopt) = 0;
   std::int64_t insert_job(const std::string& spec_json);  // admit_job without a limit
   virtual std::optional<JobRow> claim_job(const std::string& worker) = 0;  // oldest queued, FIFO
-  // False (nothing changed) unless the job is running under `worker`. A job
+  // False (nothing changed) unless the job is running under `claim`. A job
   // whose cancel was requested ends cancelled, its outcome dropped.
-  virtual bool finish_job(std::int64_t id, const std::string& worker,
-                          const JobOutcome& outcome) = 0;
+  virtual bool finish_job(std::int64_t id, const Claim& claim, const JobOutcome& outcome) = 0;
   virtual std::optional<JobRow> job(std::int64_t id) = 0;
   // Newest first, without result_json.
   virtual PageOf<JobRow> jobs(std::optional<State> state, Page page) = 0;
@@ -82,8 +117,8 @@ class Store {
   // A job whose run was stopped (a cancel or a clean shutdown): cancelled if
   // its cancel was requested, else back to queued with this attempt not
   // counted (it did not fail). False (nothing changed) unless it is running
-  // under `worker`.
-  virtual bool release_job(std::int64_t id, const std::string& worker) = 0;
+  // under `claim`.
+  virtual bool release_job(std::int64_t id, const Claim& claim) = 0;
 
   // -- sweeps (all points inserted in the same transaction as the sweep row,
   // each point a unit of the queue)
@@ -94,11 +129,14 @@ class Store {
   std::int64_t insert_sweep(const std::string& spec_json, const std::vector<NewPoint>& points);
   // Sweeps that have queued points and no cancel request, oldest first.
   virtual std::vector<std::int64_t> sweeps_with_queued_points() = 0;
-  // The lowest-index queued point of the sweep; marks the sweep running.
-  virtual std::optional<PointRow> claim_point(std::int64_t sweep_id,
-                                              const std::string& worker) = 0;
-  // One transaction for the batch; a point not `running` under `worker` is
-  // skipped. Returns how many rows changed. Ends the sweep when nothing is left.
+  // Up to `limit` of the lowest-index queued points of the sweep, in index
+  // order, in one statement (a batch saves round trips); marks the sweep running.
+  virtual std::vector<PointRow> claim_points(std::int64_t sweep_id, const std::string& worker,
+                                             std::uint64_t limit) = 0;
+  std::optional<PointRow> claim_point(std::int64_t sweep_id, const std::string& worker);
+  // One transaction for the batch; a point not `running` under `worker` with
+  // the outcome's attempt is skipped. Returns how many rows changed. Ends the
+  // sweep when nothing is left.
   virtual std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,
                                       const std::vector<PointOutcome>& outcomes) = 0;
   virtual std::optional<SweepRow> sweep(std::int64_t id) = 0;
@@ -115,9 +153,8 @@ class Store {
   virtual CancelResult cancel_sweep(std::int64_t id) = 0;
   // A point whose run was stopped: cancelled if its sweep's cancel was
   // requested (the sweep ends when none is left running), else back to queued
-  // with this attempt not counted. False unless it is running under `worker`.
-  virtual bool release_point(std::int64_t sweep_id, std::uint64_t index,
-                             const std::string& worker) = 0;
+  // with this attempt not counted. False unless it is running under `claim`.
+  virtual bool release_point(std::int64_t sweep_id, std::uint64_t index, const Claim& claim) = 0;
 
   // -- studies
   virtual Admission admit_study(const std::string& spec_json, std::uint64_t maxeval,
@@ -136,19 +173,41 @@ class Store {
                                  std::optional<double> best_objective,
                                  const std::string& best_json) = 0;
   virtual void discard_evaluations_from(std::int64_t study_id, std::uint64_t index) = 0;
-  virtual bool finish_study(std::int64_t id, const std::string& worker,
-                            const StudyOutcome& outcome) = 0;
+  virtual bool finish_study(std::int64_t id, const Claim& claim, const StudyOutcome& outcome) = 0;
   // A study interrupted by a clean shutdown: back to queued with this attempt
   // not counted (it did not fail), its evaluations kept for the resume.
-  virtual bool release_study(std::int64_t id, const std::string& worker) = 0;
+  virtual bool release_study(std::int64_t id, const Claim& claim) = 0;
   virtual bool study_cancel_requested(std::int64_t id) = 0;
   virtual std::optional<StudyRow> study(std::int64_t id) = 0;
   virtual PageOf<StudyRow> studies(std::optional<State> state, Page page) = 0;  // newest first
   virtual CancelResult cancel_study(std::int64_t id) = 0;
 };
 
-// The store at `location`: a file path opens (creating it if needed) a SQLite
-// file. Throws std::runtime_error naming the location.
-std::unique_ptr<Store> open_store(const std::string& location);
+// What a store is opened with.
+struct StoreOptions {
+  TimeMs lease_ms = 30000;  // a claim's lease, renewed by renew_leases
+};
+
+// What a `--db` value names (store_location.cpp).
+struct StoreLocation {
+  enum class Kind { SqliteFile, Postgresql };
+  Kind kind = Kind::SqliteFile;
+  std::string text;      // as given (a PostgreSQL one may hold a password: never print it)
+  std::string redacted;  // for messages: any password replaced by "***"
+};
+// A file path, a postgresql:// or postgres:// URI, or libpq's keyword form
+// ("host=db dbname=floatarm"). Any other URI-like value ("mysql://…",
+// "postgresql:" without "//", "file:…") throws std::invalid_argument saying
+// which forms are accepted, naming the value without its password.
+StoreLocation parse_store_location(const std::string& location);
+// Whether this build has the PostgreSQL backend.
+bool postgresql_supported();
+
+// The store at `location` (parse_store_location): a file path opens (creating
+// it if needed) a SQLite file; a PostgreSQL location connects, with a password
+// from the location, PGPASSWORD or a passfile (libpq's rules). Migrates to the
+// latest schema. Throws std::invalid_argument for a location it refuses and
+// std::runtime_error naming the redacted location when it cannot open it.
+std::unique_ptr<Store> open_store(const std::string& location, const StoreOptions& options = {});
 
 }  // namespace floatarm::server::store
