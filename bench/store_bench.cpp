@@ -117,6 +117,7 @@ std::string result_document() {
 PointOutcome outcome_for(std::uint64_t index) {
   PointOutcome outcome;
   outcome.index = index;
+  outcome.attempt = 1;  // each point is claimed once
   if (index % 10 == 9) {
     outcome.state = State::Failed;
     outcome.error = "inverse kinematics failed: target out of reach";

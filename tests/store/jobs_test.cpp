@@ -40,7 +40,7 @@ TEST(StoreJobs, LifecycleFromQueuedToSucceeded) {
   EXPECT_EQ(store.running_units(), 1u);
   EXPECT_FALSE(store.job_trajectory(id));
 
-  ASSERT_TRUE(store.finish_job(id, "w1", succeeded_job()));
+  ASSERT_TRUE(store.finish_job(id, Claim{"w1", 1}, succeeded_job()));
   row = store.job(id);
   EXPECT_EQ(row->state, State::Succeeded);
   EXPECT_GE(row->finished_ms, row->started_ms);
@@ -60,7 +60,7 @@ TEST(StoreJobs, FailedJobKeepsItsErrorAndField) {
   outcome.state = State::Failed;
   outcome.error = "bad mass";
   outcome.error_field = "base.mass_kg";
-  ASSERT_TRUE(store.finish_job(id, "w", outcome));
+  ASSERT_TRUE(store.finish_job(id, Claim{"w", 1}, outcome));
   const auto row = store.job(id);
   EXPECT_EQ(row->state, State::Failed);
   EXPECT_EQ(row->error, "bad mass");
@@ -86,19 +86,19 @@ TEST(StoreJobs, FinishingTwiceOrFromAnotherWorkerChangesNothing) {
   SqliteStore store(folder.file("jobs.db"));
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
-  EXPECT_FALSE(store.finish_job(id, "w2", succeeded_job()));
+  EXPECT_FALSE(store.finish_job(id, Claim{"w2", 1}, succeeded_job()));
   EXPECT_EQ(store.job(id)->state, State::Running);
-  ASSERT_TRUE(store.finish_job(id, "w1", succeeded_job()));
+  ASSERT_TRUE(store.finish_job(id, Claim{"w1", 1}, succeeded_job()));
   const auto first = *store.job(id);
   JobOutcome other;
   other.state = State::Failed;
   other.error = "late";
-  EXPECT_FALSE(store.finish_job(id, "w1", other));
+  EXPECT_FALSE(store.finish_job(id, Claim{"w1", 1}, other));
   const auto second = *store.job(id);
   EXPECT_EQ(second.state, State::Succeeded);
   EXPECT_EQ(second.error, "");
   EXPECT_EQ(second.finished_ms, first.finished_ms);
-  EXPECT_FALSE(store.finish_job(id + 100, "w1", succeeded_job()));
+  EXPECT_FALSE(store.finish_job(id + 100, Claim{"w1", 1}, succeeded_job()));
 }
 
 TEST(StoreJobs, CancelInEachState) {
@@ -124,7 +124,7 @@ TEST(StoreJobs, CancelInEachState) {
   EXPECT_EQ(result.state, State::Running);
   EXPECT_TRUE(store.job(running)->cancel_requested);
   // The run returns: its outcome is dropped and the job ends cancelled.
-  ASSERT_TRUE(store.finish_job(running, "w", succeeded_job()));
+  ASSERT_TRUE(store.finish_job(running, Claim{"w", 1}, succeeded_job()));
   const auto row = store.job(running);
   EXPECT_EQ(row->state, State::Cancelled);
   EXPECT_EQ(row->result_json, "");
@@ -142,7 +142,7 @@ TEST(StoreJobs, ListsAreNewestFirstWithTotals) {
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 7; ++i) ids.push_back(store.insert_job("{}"));
   ASSERT_TRUE(store.claim_job("w"));  // ids[0] runs
-  ASSERT_TRUE(store.finish_job(ids[0], "w", succeeded_job()));
+  ASSERT_TRUE(store.finish_job(ids[0], Claim{"w", 1}, succeeded_job()));
 
   auto page = store.jobs(std::nullopt, Page{3, 0});
   EXPECT_EQ(page.total, 7u);

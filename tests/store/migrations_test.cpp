@@ -151,8 +151,8 @@ TEST(StoreMigrations, AVersionTwoFileGainsTheIdempotencyKeysAndKeepsItsRows) {
                                      "'idempotency_keys'"),
             0);
   SqliteStore store(path);
-  EXPECT_EQ(store.schema_version(), 3);
-  EXPECT_EQ(testing::query_int(path, "PRAGMA user_version"), 3);
+  EXPECT_EQ(store.schema_version(), latest_schema_version());
+  EXPECT_EQ(testing::query_int(path, "PRAGMA user_version"), latest_schema_version());
   ASSERT_TRUE(store.job(4));
   EXPECT_EQ(store.queued_units(), 1u);
   const Admission keyed =
@@ -175,6 +175,26 @@ TEST(StoreMigrations, AnUnwritablePathIsAnErrorNamingIt) {
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find(path), std::string::npos) << error.what();
   }
+}
+
+TEST(StoreMigrations, AVersionThreeFileGainsLeasesAndItsRunningRowsComeBack) {
+  TempFolder folder;
+  const std::string path = folder.file("version-3.db");
+  // A file as version 3 wrote it, with a job its stopped server left running
+  // (version 3 put such rows back at start-up; leases now do).
+  testing::exec_sql(path, migrations()[0] + migrations()[1] + migrations()[2] +
+                              "PRAGMA user_version = 3;");
+  testing::exec_sql(path,
+                    "INSERT INTO jobs (id, spec_json, created_ms, state, attempts, worker, started_ms) "
+                    "VALUES (7, '{}', 1, 'running', 1, 'pid 99 worker 1', 2);");
+  SqliteStore store(path);
+  EXPECT_EQ(store.schema_version(), 4);
+  EXPECT_EQ(store.job(7)->lease_expires_ms, 0) << "no lease: already passed";
+  const RecoveryReport report = store.expire_leases(3);
+  EXPECT_EQ(report.jobs_requeued, 1u);
+  EXPECT_EQ(store.job(7)->state, State::Queued);
+  EXPECT_EQ(store.job(7)->attempts, 1) << "the interrupted attempt stays counted";
+  EXPECT_EQ(testing::query_int(path, "SELECT COUNT(*) FROM sqlite_master WHERE name = 'processes'"), 1);
 }
 
 }  // namespace

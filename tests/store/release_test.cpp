@@ -17,14 +17,14 @@ TEST(StoreRelease, AReleasedJobIsQueuedAgainWithItsAttemptGivenBack) {
   SqliteStore store(folder.file("release.db"));
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
-  EXPECT_FALSE(store.release_job(id, "w2"));  // not its worker: nothing changes
+  EXPECT_FALSE(store.release_job(id, Claim{"w2", 1}));  // not its worker: nothing changes
   EXPECT_EQ(store.job(id)->state, State::Running);
-  EXPECT_TRUE(store.release_job(id, "w1"));
+  EXPECT_TRUE(store.release_job(id, Claim{"w1", 1}));
   const auto row = store.job(id);
   EXPECT_EQ(row->state, State::Queued);
   EXPECT_EQ(row->attempts, 0);
   EXPECT_EQ(row->worker, "");
-  EXPECT_FALSE(store.release_job(id, "w1"));  // no longer running
+  EXPECT_FALSE(store.release_job(id, Claim{"w1", 1}));  // no longer running
   // Claimed again, it is its first attempt.
   const auto again = store.claim_job("w3");
   ASSERT_TRUE(again);
@@ -38,7 +38,7 @@ TEST(StoreRelease, AReleasedJobWhoseCancelWasRequestedEndsCancelled) {
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
   EXPECT_EQ(store.cancel_job(id).state, State::Running);  // requested
-  EXPECT_TRUE(store.release_job(id, "w1"));
+  EXPECT_TRUE(store.release_job(id, Claim{"w1", 1}));
   const auto row = store.job(id);
   EXPECT_EQ(row->state, State::Cancelled);
   EXPECT_GT(row->finished_ms, 0);
@@ -52,8 +52,8 @@ TEST(StoreRelease, AReleasedPointIsQueuedAgainAndACancelledSweepsPointEndsIt) {
   const auto first = store.claim_point(id, "w1");
   const auto second = store.claim_point(id, "w2");
   ASSERT_TRUE(first && second);
-  EXPECT_FALSE(store.release_point(id, first->index, "w2"));
-  EXPECT_TRUE(store.release_point(id, first->index, "w1"));
+  EXPECT_FALSE(store.release_point(id, first->index, Claim{"w2", 1}));
+  EXPECT_TRUE(store.release_point(id, first->index, Claim{"w1", 1}));
   EXPECT_TRUE(counters_match_rows(store, id));
   EXPECT_EQ(store.sweep(id)->counts.queued, 2u);
   EXPECT_EQ(store.sweep(id)->counts.running, 1u);
@@ -65,8 +65,8 @@ TEST(StoreRelease, AReleasedPointIsQueuedAgainAndACancelledSweepsPointEndsIt) {
   // A cancel while two run: both released points end cancelled, then the sweep.
   store.cancel_sweep(id);
   EXPECT_EQ(store.sweep(id)->state, State::Running);
-  EXPECT_TRUE(store.release_point(id, again->index, "w3"));
-  EXPECT_TRUE(store.release_point(id, second->index, "w2"));
+  EXPECT_TRUE(store.release_point(id, again->index, Claim{"w3", 1}));
+  EXPECT_TRUE(store.release_point(id, second->index, Claim{"w2", 1}));
   const auto sweep = store.sweep(id);
   EXPECT_EQ(sweep->state, State::Cancelled);
   EXPECT_EQ(sweep->counts.cancelled, 3u);

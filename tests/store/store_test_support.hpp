@@ -97,9 +97,11 @@ inline std::vector<NewPoint> grid_points(std::uint64_t n) {
   return points;
 }
 
-inline PointOutcome succeeded_outcome(std::uint64_t index, double final_error_m) {
+// Outcomes of a point claimed once (attempt 1), unless told otherwise.
+inline PointOutcome succeeded_outcome(std::uint64_t index, double final_error_m, int attempt = 1) {
   PointOutcome outcome;
   outcome.index = index;
+  outcome.attempt = attempt;
   outcome.state = State::Succeeded;
   // The store keeps the codec's document as text; any text will do here.
   outcome.result_json =
@@ -109,9 +111,10 @@ inline PointOutcome succeeded_outcome(std::uint64_t index, double final_error_m)
   return outcome;
 }
 
-inline PointOutcome failed_outcome(std::uint64_t index) {
+inline PointOutcome failed_outcome(std::uint64_t index, int attempt = 1) {
   PointOutcome outcome;
   outcome.index = index;
+  outcome.attempt = attempt;
   outcome.state = State::Failed;
   outcome.error = "ik failed";
   outcome.error_field = "target";

@@ -120,12 +120,12 @@ TEST_F(StoreStudies, FinishIsIdempotentAndOnlyForTheWorker) {
   ASSERT_TRUE(store_->claim_study("w1"));
   StudyOutcome outcome;
   outcome.result_json = "{\"fitted\":[1]}";
-  EXPECT_FALSE(store_->finish_study(study_, "w2", outcome));
-  ASSERT_TRUE(store_->finish_study(study_, "w1", outcome));
+  EXPECT_FALSE(store_->finish_study(study_, Claim{"w2", 1}, outcome));
+  ASSERT_TRUE(store_->finish_study(study_, Claim{"w1", 1}, outcome));
   StudyOutcome late;
   late.state = State::Failed;
   late.error = "late";
-  EXPECT_FALSE(store_->finish_study(study_, "w1", late));
+  EXPECT_FALSE(store_->finish_study(study_, Claim{"w1", 1}, late));
   const auto study = store_->study(study_);
   EXPECT_EQ(study->state, State::Succeeded);
   EXPECT_EQ(study->result_json, "{\"fitted\":[1]}");
@@ -147,7 +147,7 @@ TEST_F(StoreStudies, CancelInEachState) {
   EXPECT_TRUE(store_->study_cancel_requested(study_));
   StudyOutcome stopped;
   stopped.state = State::Cancelled;
-  ASSERT_TRUE(store_->finish_study(study_, "w", stopped));
+  ASSERT_TRUE(store_->finish_study(study_, Claim{"w", 1}, stopped));
   result = store_->cancel_study(study_);
   EXPECT_TRUE(result.conflict);
   EXPECT_EQ(result.state, State::Cancelled);
@@ -156,8 +156,8 @@ TEST_F(StoreStudies, CancelInEachState) {
 TEST_F(StoreStudies, ReleaseGivesTheAttemptBack) {
   ASSERT_TRUE(store_->claim_study("w"));
   append(0, 1.0);
-  EXPECT_FALSE(store_->release_study(study_, "other"));
-  ASSERT_TRUE(store_->release_study(study_, "w"));
+  EXPECT_FALSE(store_->release_study(study_, Claim{"other", 1}));
+  ASSERT_TRUE(store_->release_study(study_, Claim{"w", 1}));
   auto study = store_->study(study_);
   EXPECT_EQ(study->state, State::Queued);
   EXPECT_EQ(study->attempts, 0);

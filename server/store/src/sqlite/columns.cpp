@@ -22,10 +22,11 @@ void read_unit(const sqlite::Statement& s, UnitRow& row) {
   row.finished_ms = s.column_int64(5);
   row.attempts = s.column_int(6);
   row.worker = s.column_text(7);
-  row.cancel_requested = s.column_int(8) != 0;
-  row.error = s.column_text(9);
-  row.error_field = s.column_text(10);
-  row.result_json = s.column_text(11);
+  row.lease_expires_ms = s.column_int64(8);
+  row.cancel_requested = s.column_int(9) != 0;
+  row.error = s.column_text(10);
+  row.error_field = s.column_text(11);
+  row.result_json = s.column_text(12);
 }
 
 JobRow read_job(const sqlite::Statement& s) {
@@ -73,6 +74,7 @@ PointRow read_point(const sqlite::Statement& s) {
   row.cached = s.column_int(14) != 0;
   row.started_ms = s.column_int64(15);
   row.finished_ms = s.column_int64(16);
+  row.lease_expires_ms = s.column_int64(17);
   return row;
 }
 

@@ -14,8 +14,8 @@ State read_state(const sqlite::Statement& statement, int column);
 // A macro so that each table's list is one string literal.
 #define FLOATARM_UNIT_COLUMNS(result)                                                        \
   "id, state, spec_json, created_ms, started_ms, finished_ms, attempts, worker, "            \
-  "cancel_requested, error, error_field, " result
-inline constexpr int kUnitColumnCount = 12;
+  "lease_expires_ms, cancel_requested, error, error_field, " result
+inline constexpr int kUnitColumnCount = 13;
 // Reads the lifecycle's columns into `row`.
 void read_unit(const sqlite::Statement& statement, UnitRow& row);
 
@@ -33,7 +33,7 @@ SweepRow read_sweep(const sqlite::Statement& statement);
 inline constexpr const char* kPointColumns =
     "sweep_id, point_index, state, attempts, worker, mass_ratio, target_x_m, target_y_m, "
     "target_z_m, schedule_index, error, error_field, result_json, wall_time_s, cached, "
-    "started_ms, finished_ms";
+    "started_ms, finished_ms, lease_expires_ms";
 PointRow read_point(const sqlite::Statement& statement);
 
 inline constexpr const char* kStudyColumns =

@@ -33,17 +33,16 @@ std::optional<KeyUse> SqliteStore::key_use(const std::string& key, TimeMs ttl_ms
 
 std::optional<JobRow> SqliteStore::claim_job(const std::string& worker) {
   return impl_->writes.run([&](sqlite::Connection& connection) {
-    return claim_oldest<JobRow>(connection, kJobsTable, worker, read_job);
+    return claim_oldest<JobRow>(connection, kJobsTable, worker, impl_->lease_ms, read_job);
   });
 }
 
-bool SqliteStore::finish_job(std::int64_t id, const std::string& worker,
-                             const JobOutcome& outcome) {
+bool SqliteStore::finish_job(std::int64_t id, const Claim& claim, const JobOutcome& outcome) {
   if (outcome.state != State::Succeeded && outcome.state != State::Failed) {
     throw std::logic_error("finish_job: the outcome must be succeeded or failed");
   }
   return impl_->writes.run([&](sqlite::Connection& connection) {
-    const Finished finished = finish_unit(connection, kJobsTable, id, worker, outcome,
+    const Finished finished = finish_unit(connection, kJobsTable, id, claim, outcome,
                                           "summary_json", outcome.summary_json);
     if (finished != Finished::WithOutcome) return finished == Finished::Cancelled;
     if (!outcome.trajectory_json.empty()) {
@@ -78,9 +77,9 @@ CancelResult SqliteStore::cancel_job(std::int64_t id) {
   return cancel_unit(*connection, kJobsTable, id);
 }
 
-bool SqliteStore::release_job(std::int64_t id, const std::string& worker) {
+bool SqliteStore::release_job(std::int64_t id, const Claim& claim) {
   auto connection = impl_->pool.acquire();
-  return release_unit(*connection, kJobsTable, id, worker);
+  return release_unit(*connection, kJobsTable, id, claim);
 }
 
 }  // namespace floatarm::server::store

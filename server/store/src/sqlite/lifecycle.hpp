@@ -17,10 +17,11 @@ namespace floatarm::server::store {
 std::int64_t sql_limit(const Page& page);
 std::int64_t sql_offset(const Page& page);
 
-// "abandoned after N attempts (the server stopped while it ran)" as SQL, for
-// units and sweep points alike.
+// "lease expired after N attempts (last held by W)" as SQL, for units and
+// sweep points alike: the holder stopped renewing (it died, hung or lost the
+// database) on its last allowed attempt.
 inline constexpr const char* kAbandonedErrorSql =
-    "'abandoned after ' || attempts || ' attempts (the server stopped while it ran)'";
+    "'lease expired after ' || attempts || ' attempts (last held by ' || worker || ')'";
 
 // A table of units: its name (never user input) and the column lists its
 // reader expects (columns.hpp).
@@ -37,17 +38,20 @@ struct UnitTable {
 template <class Row>
 using ReadRow = Row (*)(const sqlite::Statement&);
 
-// The oldest queued unit becomes running under `worker`: one statement, so
-// the row chosen is the row changed and two workers never hold the same unit.
+// The oldest queued unit becomes running under `worker` with a lease of
+// `lease_ms`: one statement, so the row chosen is the row changed and two
+// workers never hold the same unit. (SQLite's processes share one machine,
+// so its clock is the database's clock.)
 template <class Row>
 std::optional<Row> claim_oldest(sqlite::Connection& connection, const UnitTable& table,
-                                const std::string& worker, ReadRow<Row> read) {
+                                const std::string& worker, TimeMs lease_ms, ReadRow<Row> read) {
   auto claim = connection.prepare(
       std::string("UPDATE ") + table.name +
-      " SET state = 'running', attempts = attempts + 1, worker = ?1, started_ms = ?2 "
+      " SET state = 'running', attempts = attempts + 1, worker = ?1, started_ms = ?2, "
+      "lease_expires_ms = ?2 + ?3 "
       "WHERE id = (SELECT id FROM " + table.name +
       " WHERE state = 'queued' ORDER BY id LIMIT 1) RETURNING " + table.columns);
-  claim->bind(1, worker).bind(2, now_ms());
+  claim->bind(1, worker).bind(2, now_ms()).bind(3, lease_ms);
   if (!claim->step()) return std::nullopt;
   return read(*claim);
 }
@@ -89,18 +93,18 @@ PageOf<Row> read_page(sqlite::Connection& connection, const char* table, const c
 
 // How finish_unit left the unit.
 enum class Finished {
-  NotHeld,      // not running under that worker: nothing changed
+  NotHeld,      // not running under that claim: nothing changed
   Cancelled,    // its cancel was requested and the table drops the outcome
   WithOutcome,  // the outcome is written (state, error, result_json)
 };
 
-// Ends a unit running under `worker` with `outcome`, in the caller's
+// Ends a unit running under `claim` with `outcome`, in the caller's
 // transaction, in one UPDATE that also sets `extra_column` (a column only its
 // kind has, a job's summary) to `extra_value` when one is named. The caller
 // writes the rest of what its kind has (a job's trajectory) when the result
 // is WithOutcome.
 Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
-                     const std::string& worker, const UnitOutcome& outcome,
+                     const Claim& claim, const UnitOutcome& outcome,
                      const char* extra_column = nullptr, std::string_view extra_value = {});
 
 // Where a cancel of row `id` of `table` (a unit table or sweeps) starts:
@@ -114,15 +118,22 @@ CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table,
 // A unit interrupted by a clean shutdown: back to queued with this attempt not
 // counted (it did not fail), or cancelled if its cancel was requested.
 bool release_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
-                  const std::string& worker);
+                  const Claim& claim);
 
 bool cancel_requested(sqlite::Connection& connection, const UnitTable& table, std::int64_t id);
 
-// Start-up recovery of the table's units left running by a stopped process.
+// The table's running units whose lease passed before `now`: cancelled if
+// their cancel was requested, failed past max_attempts, else queued again
+// with the attempt counted. In the caller's transaction.
 struct Moved {
   std::uint64_t requeued = 0, abandoned = 0;
 };
-Moved recover_units(sqlite::Connection& connection, const UnitTable& table, int max_attempts,
-                    TimeMs now);
+Moved expire_units(sqlite::Connection& connection, const UnitTable& table, int max_attempts,
+                   TimeMs now);
+
+// The lease of a unit running under `claim` renewed to `until`; false when
+// the claim no longer holds it.
+bool renew_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id,
+                const Claim& claim, TimeMs until);
 
 }  // namespace floatarm::server::store

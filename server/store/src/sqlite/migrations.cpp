@@ -193,6 +193,32 @@ CREATE TABLE idempotency_keys (
 CREATE INDEX idempotency_keys_by_age ON idempotency_keys (created_ms);
 )sql";
 
+// Migration 4: leases and the processes that hold them (store.hpp, "Leases").
+// A running unit's lease passes at lease_expires_ms (0 when not running); the
+// indices find expired leases without a scan of the queue. Rows left running
+// by an older version have lease 0: the first expire_leases takes them back,
+// as that version's start-up recovery did. A process's id is
+// "host/pid/start"; the units it holds are the running rows whose worker is
+// "<id>#<k>".
+constexpr std::string_view kLeases = R"sql(
+ALTER TABLE jobs ADD COLUMN lease_expires_ms INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE studies ADD COLUMN lease_expires_ms INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweep_points ADD COLUMN lease_expires_ms INTEGER NOT NULL DEFAULT 0;
+CREATE INDEX jobs_by_lease ON jobs (lease_expires_ms) WHERE state = 'running';
+CREATE INDEX studies_by_lease ON studies (lease_expires_ms) WHERE state = 'running';
+CREATE TABLE processes (
+  id TEXT PRIMARY KEY,
+  host TEXT NOT NULL,
+  pid INTEGER NOT NULL,
+  started_ms INTEGER NOT NULL,
+  role TEXT NOT NULL,
+  threads INTEGER NOT NULL,
+  version TEXT NOT NULL,
+  heartbeat_ms INTEGER NOT NULL,
+  stopped_ms INTEGER NOT NULL DEFAULT 0
+) WITHOUT ROWID;
+)sql";
+
 // The triggers that keep `kind`'s row of queue_totals equal to the queued
 // and running rows of `table`: the same for every unit table of the lifecycle.
 std::string queue_total_triggers(const std::string& table, const std::string& kind) {
@@ -219,6 +245,7 @@ const std::vector<std::string>& all_migrations() {
           queue_total_triggers("studies", "study"),
       std::string(kPointResultDocument),
       std::string(kIdempotencyKeys),
+      std::string(kLeases),
   };
   return migrations;
 }

@@ -23,7 +23,9 @@ void create_parent_folder(const std::string& path) {
 
 }  // namespace
 
-SqliteStore::SqliteStore(std::string path) : impl_(std::make_unique<Impl>(std::move(path))) {
+SqliteStore::SqliteStore(std::string path, const StoreOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(path), options.lease_ms)) {
+  if (options.lease_ms <= 0) throw std::invalid_argument("the lease must be positive (lease_ms)");
   create_parent_folder(impl_->path);
   auto connection = impl_->pool.acquire();
   impl_->version = migrate(*connection);
@@ -37,6 +39,10 @@ const std::string& SqliteStore::path() const { return impl_->path; }
 std::string SqliteStore::location() const { return impl_->path; }
 
 int SqliteStore::schema_version() const { return impl_->version; }
+
+std::string SqliteStore::backend() const { return "sqlite"; }
+
+TimeMs SqliteStore::lease_ms() const { return impl_->lease_ms; }
 
 void CountDelta::add(State state, std::int64_t n) {
   switch (state) {

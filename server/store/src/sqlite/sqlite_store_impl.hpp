@@ -18,8 +18,9 @@
 namespace floatarm::server::store {
 
 struct SqliteStore::Impl {
-  explicit Impl(std::string file) : path(std::move(file)), pool(path), writes(pool) {}
+  Impl(std::string file, TimeMs lease) : path(std::move(file)), lease_ms(lease), pool(path), writes(pool) {}
   std::string path;
+  TimeMs lease_ms;  // of every claim (StoreOptions)
   int version = 0;
   ConnectionPool pool;
   // The hot path's writes: concurrent ones share a transaction (group_commit.hpp).

@@ -50,7 +50,7 @@ std::optional<StudyRow> SqliteStore::claim_study(const std::string& worker) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   std::optional<StudyRow> claimed =
-      claim_oldest<StudyRow>(*connection, kStudiesTable, worker, read_study);
+      claim_oldest<StudyRow>(*connection, kStudiesTable, worker, impl_->lease_ms, read_study);
   transaction.commit();
   return claimed;
 }
@@ -139,23 +139,23 @@ void SqliteStore::discard_evaluations_from(std::int64_t study_id, std::uint64_t 
   transaction.commit();
 }
 
-bool SqliteStore::finish_study(std::int64_t id, const std::string& worker,
+bool SqliteStore::finish_study(std::int64_t id, const Claim& claim,
                                const StudyOutcome& outcome) {
   if (!is_final(outcome.state)) {
     throw std::logic_error("finish_study: the outcome must be succeeded, failed or cancelled");
   }
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
-  if (finish_unit(*connection, kStudiesTable, id, worker, outcome) == Finished::NotHeld) {
+  if (finish_unit(*connection, kStudiesTable, id, claim, outcome) == Finished::NotHeld) {
     return false;
   }
   transaction.commit();
   return true;
 }
 
-bool SqliteStore::release_study(std::int64_t id, const std::string& worker) {
+bool SqliteStore::release_study(std::int64_t id, const Claim& claim) {
   auto connection = impl_->pool.acquire();
-  return release_unit(*connection, kStudiesTable, id, worker);
+  return release_unit(*connection, kStudiesTable, id, claim);
 }
 
 bool SqliteStore::study_cancel_requested(std::int64_t id) {

@@ -1,6 +1,7 @@
 // Sweeps and their points: submission, claims, results and cancellation.
 // Every statement that moves points between states changes the sweep's
 // counters in the same transaction.
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -63,25 +64,35 @@ std::vector<std::int64_t> SqliteStore::sweeps_with_queued_points() {
 }
 
 // Claims and results share their transaction with concurrent writers (group commit).
-std::optional<PointRow> SqliteStore::claim_point(std::int64_t sweep_id, const std::string& worker) {
-  return impl_->writes.run([&](sqlite::Connection& connection) -> std::optional<PointRow> {
+std::vector<PointRow> SqliteStore::claim_points(std::int64_t sweep_id, const std::string& worker,
+                                                std::uint64_t limit) {
+  if (limit == 0) return {};
+  return impl_->writes.run([&](sqlite::Connection& connection) -> std::vector<PointRow> {
     const TimeMs now = now_ms();
-    std::optional<PointRow> claimed;
+    std::vector<PointRow> claimed;
     {
-      // One statement, one index seek on (sweep_id, state, point_index).
+      // One statement, one index range on (sweep_id, state, point_index).
       auto claim = connection.prepare(
           std::string("UPDATE sweep_points SET state = 'running', attempts = attempts + 1, "
-                      "worker = ?2, started_ms = ?3 "
-                      "WHERE rowid = (SELECT rowid FROM sweep_points WHERE sweep_id = ?1 "
-                      "AND state = 'queued' ORDER BY point_index LIMIT 1) RETURNING ") +
+                      "worker = ?2, started_ms = ?3, lease_expires_ms = ?3 + ?5 "
+                      "WHERE rowid IN (SELECT rowid FROM sweep_points WHERE sweep_id = ?1 "
+                      "AND state = 'queued' ORDER BY point_index LIMIT ?4) RETURNING ") +
           kPointColumns);
-      claim->bind(1, sweep_id).bind(2, worker).bind(3, now);
-      if (claim->step()) claimed = read_point(*claim);
+      claim->bind(1, sweep_id)
+          .bind(2, worker)
+          .bind(3, now)
+          .bind(4, static_cast<std::int64_t>(std::min<std::uint64_t>(limit, 1u << 20)))
+          .bind(5, impl_->lease_ms);
+      while (claim->step()) claimed.push_back(read_point(*claim));
     }
-    if (!claimed) return std::nullopt;  // nothing written
+    if (claimed.empty()) return claimed;  // nothing written
+    // RETURNING gives no order.
+    std::sort(claimed.begin(), claimed.end(),
+              [](const PointRow& a, const PointRow& b) { return a.index < b.index; });
     CountDelta delta;
-    delta.add(State::Queued, -1);
-    delta.add(State::Running, 1);
+    const auto n = static_cast<std::int64_t>(claimed.size());
+    delta.add(State::Queued, -n);
+    delta.add(State::Running, n);
     apply_counts(connection, sweep_id, delta);
     {
       auto start = connection.prepare(
@@ -104,12 +115,13 @@ std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::strin
     const TimeMs now = now_ms();
     CountDelta delta;
     {
-      // Only a point running under this worker changes: a late or repeated
-      // result is dropped.
+      // Only a point running under this worker's claim changes (the fence):
+      // a late, stale or repeated result is dropped.
       auto finish = connection.prepare(
           "UPDATE sweep_points SET state = ?4, finished_ms = ?5, error = ?6, error_field = ?7, "
-          "result_json = ?8, wall_time_s = ?9, cached = ?10 "
-          "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
+          "result_json = ?8, wall_time_s = ?9, cached = ?10, lease_expires_ms = 0 "
+          "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3 "
+          "AND attempts = ?11");
       for (const PointOutcome& outcome : outcomes) {
         finish->bind(1, sweep_id)
             .bind(2, outcome.index)
@@ -121,6 +133,7 @@ std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::strin
             .bind(8, outcome.result_json)
             .bind(9, outcome.wall_time_s)
             .bind(10, outcome.cached ? 1 : 0)
+            .bind(11, outcome.attempt)
             .run();
         if (connection.changes() > 0) {
           delta.add(State::Running, -1);
@@ -164,8 +177,7 @@ CancelResult SqliteStore::cancel_sweep(std::int64_t id) {
   return result;
 }
 
-bool SqliteStore::release_point(std::int64_t sweep_id, std::uint64_t index,
-                                const std::string& worker) {
+bool SqliteStore::release_point(std::int64_t sweep_id, std::uint64_t index, const Claim& claim) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   const TimeMs now = now_ms();
@@ -182,11 +194,14 @@ bool SqliteStore::release_point(std::int64_t sweep_id, std::uint64_t index,
         "UPDATE sweep_points SET state = ?4, "
         "attempts = CASE WHEN ?5 THEN attempts ELSE MAX(attempts - 1, 0) END, "
         "worker = CASE WHEN ?5 THEN worker ELSE '' END, "
-        "started_ms = CASE WHEN ?5 THEN started_ms ELSE 0 END, finished_ms = ?6 "
-        "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3");
+        "started_ms = CASE WHEN ?5 THEN started_ms ELSE 0 END, finished_ms = ?6, "
+        "lease_expires_ms = 0 "
+        "WHERE sweep_id = ?1 AND point_index = ?2 AND state = 'running' AND worker = ?3 "
+        "AND attempts = ?7");
     release->bind(1, sweep_id)
         .bind(2, index)
-        .bind(3, worker)
+        .bind(3, claim.worker)
+        .bind(7, claim.attempt)
         .bind(4, to_string(next))
         .bind(5, cancelled ? 1 : 0)
         .bind(6, cancelled ? now : 0)

@@ -1,6 +1,10 @@
-// Recovery after a crash: a Store destroyed with rows still running, then a
-// new Store on the same file.
+// Leases after a crash: a Store destroyed with rows still running (its
+// process "died"), then a new Store on the same file takes them back once
+// their leases have passed, and not before.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 
 #include "store_test_support.hpp"
 
@@ -13,7 +17,23 @@ using testing::TempFolder;
 
 constexpr int kMaxAttempts = 3;
 
-TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
+// A lease that passes at once, and a wait past it.
+const StoreOptions kShortLease{1};
+void wait_past_lease() { std::this_thread::sleep_for(std::chrono::milliseconds(5)); }
+
+TEST(StoreLeases, ALiveLeaseIsNotTakenBack) {
+  TempFolder folder;
+  const std::string path = folder.file("leases.db");
+  SqliteStore holder(path);  // lease 30 s
+  const auto job = holder.insert_job("{}");
+  ASSERT_TRUE(holder.claim_job("w"));
+  SqliteStore other(path, kShortLease);  // another process on the same file
+  const auto report = other.expire_leases(kMaxAttempts);
+  EXPECT_EQ(report.jobs_requeued + report.jobs_abandoned, 0u);
+  EXPECT_EQ(other.job(job)->state, State::Running);
+}
+
+TEST(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
   TempFolder folder;
   const std::string path = folder.file("recovery.db");
   std::int64_t job = 0, sweep = 0, study = 0;
@@ -27,7 +47,7 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
     SCOPED_TRACE(::testing::Message() << "attempt " << attempt);
     {
       // Claim, then "crash": the Store goes away without finishing anything.
-      SqliteStore store(path);
+      SqliteStore store(path, kShortLease);
       ASSERT_TRUE(store.claim_job("w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
@@ -38,8 +58,9 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
       evaluation.components_json = "{}";
       store.append_evaluation(study, evaluation, 1.0, "{}");
     }
+    wait_past_lease();
     SqliteStore store(path);
-    const auto report = store.recover(kMaxAttempts);
+    const auto report = store.expire_leases(kMaxAttempts);
     const bool abandoned = attempt == kMaxAttempts;
     EXPECT_EQ(report.jobs_requeued, abandoned ? 0u : 1u);
     EXPECT_EQ(report.jobs_abandoned, abandoned ? 1u : 0u);
@@ -60,7 +81,7 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
     EXPECT_EQ(study_row->attempts, attempt);
     EXPECT_EQ(study_row->evaluations, static_cast<std::uint64_t>(attempt)) << "kept";
     if (abandoned) {
-      EXPECT_EQ(job_row->error, "abandoned after 3 attempts (the server stopped while it ran)");
+      EXPECT_EQ(job_row->error, "lease expired after 3 attempts (last held by w)");
       EXPECT_EQ(points[0].state, State::Failed);
       EXPECT_EQ(points[0].error, job_row->error);
       EXPECT_EQ(study_row->state, State::Failed);
@@ -73,22 +94,23 @@ TEST(StoreRecovery, RunningRowsAreRequeuedThenAbandoned) {
     }
   }
   SqliteStore store(path);
-  const auto quiet = store.recover(kMaxAttempts);
+  const auto quiet = store.expire_leases(kMaxAttempts);
   EXPECT_EQ(quiet.jobs_requeued + quiet.points_requeued + quiet.studies_requeued, 0u);
 }
 
-TEST(StoreRecovery, ASweepWhoseLastPointsAreAbandonedEnds) {
+TEST(StoreLeases, ASweepWhoseLastPointsFailEnds) {
   TempFolder folder;
   const std::string path = folder.file("recovery.db");
   std::int64_t sweep = 0;
   {
-    SqliteStore store(path);
+    SqliteStore store(path, kShortLease);
     sweep = store.insert_sweep("{}", grid_points(2));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
   }
+  wait_past_lease();
   SqliteStore store(path);
-  const auto report = store.recover(1);
+  const auto report = store.expire_leases(1);
   EXPECT_EQ(report.points_abandoned, 2u);
   const auto row = store.sweep(sweep);
   EXPECT_EQ(row->state, State::Succeeded) << "every point ended, some failed";
@@ -98,18 +120,19 @@ TEST(StoreRecovery, ASweepWhoseLastPointsAreAbandonedEnds) {
   EXPECT_EQ(store.running_units(), 0u);
 }
 
-TEST(StoreRecovery, ACancelledSweepInterruptedEndsCancelled) {
+TEST(StoreLeases, ACancelledSweepInterruptedEndsCancelled) {
   TempFolder folder;
   const std::string path = folder.file("recovery.db");
   std::int64_t sweep = 0;
   {
-    SqliteStore store(path);
+    SqliteStore store(path, kShortLease);
     sweep = store.insert_sweep("{}", grid_points(4));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
     ASSERT_EQ(store.cancel_sweep(sweep).state, State::Running);
   }
+  wait_past_lease();
   SqliteStore store(path);
-  store.recover(kMaxAttempts);
+  store.expire_leases(kMaxAttempts);
   const auto row = store.sweep(sweep);
   EXPECT_EQ(row->state, State::Cancelled);
   EXPECT_EQ(row->counts.cancelled, 4u);
