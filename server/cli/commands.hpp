@@ -14,5 +14,6 @@ const Command& reproduce_command();
 const Command& sweep_command();
 const Command& study_command();
 const Command& serve_command();
+const Command& worker_command();
 
 }  // namespace floatarm::server::cli

@@ -1,5 +1,6 @@
-// `floatarm serve`: the HTTP API and the dashboard over a durable SQLite
-// job queue and a pool of workers (docs/api.md).
+// `floatarm serve`: the HTTP API and the dashboard over the durable store (a
+// SQLite file or PostgreSQL) and its own worker threads (docs/api.md); more
+// workers run as `floatarm worker` processes on the same store.
 
 #include <pthread.h>
 #include <signal.h>
@@ -20,36 +21,10 @@
 #include "floatarm/server/http/api_server.hpp"
 #include "floatarm/server/service/service.hpp"
 #include "floatarm/server/store/store.hpp"
+#include "store_options.hpp"
 
 namespace floatarm::server::cli {
 namespace {
-
-std::uint64_t parse_count(const ParsedArguments& args, std::string_view name, std::uint64_t fallback,
-                          std::uint64_t min, std::uint64_t max) {
-  const std::optional<std::string> text = args.value(name);
-  if (!text) return fallback;
-  try {
-    std::size_t used = 0;
-    const unsigned long long n = std::stoull(*text, &used);
-    if (used == text->size() && (*text)[0] != '-' && n >= min && n <= max) return n;
-  } catch (const std::exception&) {
-  }
-  throw UsageError(std::string(name) + ": must be an integer in [" + std::to_string(min) + ", " +
-                   std::to_string(max) + "] (got \"" + *text + "\")");
-}
-
-double parse_seconds(const ParsedArguments& args, std::string_view name, double fallback, double min, double max) {
-  const std::optional<std::string> text = args.value(name);
-  if (!text) return fallback;
-  try {
-    std::size_t used = 0;
-    const double seconds = std::stod(*text, &used);
-    if (used == text->size() && seconds >= min && seconds <= max) return seconds;
-  } catch (const std::exception&) {
-  }
-  throw UsageError(std::string(name) + ": must be a number of seconds in [" + std::to_string(min).substr(0, 4) + ", " +
-                   std::to_string(static_cast<long long>(max)) + "] (got \"" + *text + "\")");
-}
 
 std::vector<std::string> comma_list(const std::optional<std::string>& text) {
   std::vector<std::string> items;
@@ -98,14 +73,9 @@ void give_freed_memory_back() {
 
 int run(const ParsedArguments& args) {
   keep_freed_memory_for_reuse();
-  service::ServiceLimits limits;
-  limits.workers = static_cast<unsigned>(parse_count(args, "--workers", 0, 0, 256));
+  service::ServiceLimits limits = parse_worker_limits(args, "--workers");
   limits.queue_limit = parse_count(args, "--queue-limit", limits.queue_limit, 1, 100'000'000);
   limits.max_sweep_points = parse_count(args, "--max-sweep-points", limits.max_sweep_points, 1, 10'000'000);
-  limits.max_attempts = static_cast<int>(parse_count(args, "--max-attempts", 3, 1, 100));
-  limits.study_threads = static_cast<unsigned>(parse_count(args, "--study-threads", 1, 1, 256));
-  limits.max_simulated_time_s =
-      parse_seconds(args, "--max-simulated-time-s", limits.max_simulated_time_s, 1.0, 1e9);
 
   http::HttpOptions options;
   options.host = args.value("--host").value_or("127.0.0.1");
@@ -122,17 +92,8 @@ int run(const ParsedArguments& args) {
     options.token = env;
   }
   options.web_root = args.value("--web-root").value_or(default_web_root());
-  const std::string db = args.value("--db").value_or("data/floatarm.db");
-
-  // SIGINT and SIGTERM are taken by one thread (sigwait), never by a worker
-  // in the middle of a write: block them before any thread starts.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
-  const std::unique_ptr<store::Store> store = store::open_store(db);
+  sigset_t signals = block_stop_signals();
+  const std::unique_ptr<store::Store> store = open_store_from(args);
   service::Service service(*store, limits);
   options.when_idle = [&service] {
     service.release_idle_memory();
@@ -145,8 +106,8 @@ int run(const ParsedArguments& args) {
           recovered.jobs_abandoned + recovered.points_abandoned + recovered.studies_abandoned >
       0) {
     std::fprintf(stderr,
-                 "floatarm: recovered after an interrupted run: requeued %llu jobs, %llu points, %llu studies; "
-                 "abandoned %llu jobs, %llu points, %llu studies\n",
+                 "floatarm: leases that had passed: requeued %llu jobs, %llu points, %llu studies; "
+                 "failed %llu jobs, %llu points, %llu studies\n",
                  static_cast<unsigned long long>(recovered.jobs_requeued),
                  static_cast<unsigned long long>(recovered.points_requeued),
                  static_cast<unsigned long long>(recovered.studies_requeued),
@@ -154,8 +115,9 @@ int run(const ParsedArguments& args) {
                  static_cast<unsigned long long>(recovered.points_abandoned),
                  static_cast<unsigned long long>(recovered.studies_abandoned));
   }
-  std::fprintf(stderr, "floatarm: database %s, %u workers%s, dashboard %s\n", db.c_str(),
-               service.limits().workers, options.token.empty() ? "" : ", bearer token required for POST",
+  std::fprintf(stderr, "floatarm: store %s (%s), process %s, %u workers%s, dashboard %s\n",
+               store->location().c_str(), store->backend().c_str(), service.process().id.c_str(),
+               service.process().threads, options.token.empty() ? "" : ", bearer token required for POST",
                options.web_root.empty() ? "off (no web root)" : options.web_root.c_str());
   std::cout << "floatarm: listening on http://" << options.host << ':' << port << std::endl;
 
@@ -174,10 +136,10 @@ int run(const ParsedArguments& args) {
 }
 
 constexpr OptionSpec kOptions[] = {
-    {"--db", "FILE", "the SQLite database (default data/floatarm.db; created with its folder)"},
+    kDbOption,
     {"--host", "ADDRESS", "address to listen on (default 127.0.0.1)"},
     {"--port", "N", "port (default 8080; 0 = any free port, printed on stdout)"},
-    {"--workers", "N", "worker threads (default 0 = one per core)"},
+    {"--workers", "N", "worker threads (default: one per core; 0 = none, a front end for `floatarm worker` processes)"},
     {"--token", "TOKEN", "require 'Authorization: Bearer TOKEN' on POST (or FLOATARM_TOKEN)"},
     {"--web-root", "DIR", "serve the dashboard from DIR (default: the project's web/dist)"},
     {"--cors-origin", "ORIGIN", "send CORS headers allowing ORIGIN, and accept its POSTs (default: none)"},
@@ -187,10 +149,10 @@ constexpr OptionSpec kOptions[] = {
     {"--max-body-bytes", "N", "largest request body (default 8388608)"},
     {"--queue-limit", "N", "queued units (jobs, points, studies) before 429 (default 200000)"},
     {"--max-sweep-points", "N", "points in one sweep before 413 (default 100000)"},
-    {"--max-attempts", "N", "claims of one unit before a crash-interrupted unit is abandoned (default 3)"},
-    {"--study-threads", "N", "sweep threads inside one study evaluation (default 1)"},
-    {"--max-simulated-time-s", "S",
-     "simulated time one scenario may take; longer specs are refused with 422 (default 3600)"},
+    kLeaseOption,
+    kMaxAttemptsOption,
+    kStudyThreadsOption,
+    kMaxSimulatedTimeOption,
 };
 
 }  // namespace
@@ -198,14 +160,15 @@ constexpr OptionSpec kOptions[] = {
 const Command& serve_command() {
   static const Command command{
       "serve",
-      "serve the HTTP API and the dashboard over a durable SQLite job queue",
-      "serve [--db FILE] [--host ADDRESS] [--port N] [--workers N] [--token TOKEN] ...",
+      "serve the HTTP API and the dashboard over a durable job queue (SQLite or PostgreSQL)",
+      "serve [--db FILE|URI] [--host ADDRESS] [--port N] [--workers N] [--token TOKEN] ...",
       "Starts the REST API (docs/api.md) and the dashboard. Jobs, sweep points and studies\n"
-      "are rows of the SQLite file before they are acknowledged; workers claim them one at a\n"
-      "time, so after a crash the next start puts what was running back in the queue.\n"
+      "are rows of the store before they are acknowledged; workers (this process's and any\n"
+      "`floatarm worker` on the same store) claim them one at a time under a lease they renew,\n"
+      "so what a crashed process held is queued again once its lease passes (--lease-s).\n"
       "SIGINT or SIGTERM stops cleanly: no new requests or claims, running jobs and points\n"
       "stop within milliseconds and are queued again, a running study resumes from its\n"
-      "recorded evaluations at the next start.\n"
+      "recorded evaluations when a worker claims it again.\n"
       "Prints 'floatarm: listening on http://HOST:PORT' on stdout once it accepts requests.",
       kOptions,
       0,

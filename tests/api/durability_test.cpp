@@ -274,7 +274,7 @@ TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
   auto [sweep, final] = wait_for_state(again, url, 180s);
   ASSERT_TRUE(final) << sweep.dump();
   // Every point ended: the sweep succeeded, with the points running at the
-  // kill failed ("abandoned after 1 attempts") instead of run again.
+  // kill failed ("lease expired after 1 attempts") instead of run again.
   EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
   EXPECT_EQ(done_of(sweep), total);
   const int failed = count_of(sweep, "failed");
@@ -287,7 +287,7 @@ TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
         << "abandoned, but not running at the kill: " << item.dump();
     EXPECT_EQ(item["attempts"], 1) << item.dump();
     ASSERT_TRUE(item["error"].is_object() || item["error"].is_string()) << item.dump();
-    EXPECT_NE(item["error"].dump().find("abandoned"), std::string::npos) << item.dump();
+    EXPECT_NE(item["error"].dump().find("lease expired after 1 attempts"), std::string::npos) << item.dump();
     EXPECT_TRUE(item["result"].is_null()) << item.dump();
   }
   Json retried = again.get(url + "/results?state=succeeded&limit=1000").json();

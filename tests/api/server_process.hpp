@@ -168,12 +168,15 @@ struct ServerOptions {
     return o;
   }
   int workers = 2;
+  // A short lease: what a killed server held comes back a second after the
+  // restart, not the default 30 s (the durability tests kill -9 servers).
+  std::string lease_s = "1";
   std::vector<std::string> extra_args;               // e.g. {"--token", "t"}
   std::map<std::string, std::string> extra_env;      // added to the environment
   std::chrono::milliseconds start_timeout = 20000ms;
 };
 
-// `floatarm serve --db <db> --port 0 --workers N [extra]`, its stdout on a
+// `floatarm serve --db <db> --port 0 --workers N --lease-s S [extra]`, its stdout on a
 // pipe (drained by a thread after the port line, so the server never blocks
 // on a full pipe), its stderr in a file beside the database.
 class ServerProcess {
@@ -196,7 +199,8 @@ class ServerProcess {
     stderr_path_ = db_.parent_path() / ("server-stderr-" + std::to_string(starts_) + ".txt");
 
     std::vector<std::string> args = {cli_.string(), "serve", "--db", db_.string(), "--port", "0",
-                                     "--workers", std::to_string(options_.workers)};
+                                     "--workers", std::to_string(options_.workers), "--lease-s",
+                                     options_.lease_s};
     args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());

@@ -208,6 +208,29 @@ std::string health_document(const Health& health) {
       .dump();
 }
 
+std::string workers_document(const std::vector<store::ProcessRow>& processes, const std::string& backend,
+                             store::TimeMs lease_ms, store::TimeMs now_ms) {
+  Json items = Json::array();
+  for (const store::ProcessRow& p : processes) {
+    const char* status = p.stopped_ms > 0                        ? "stopped"
+                         : now_ms - p.heartbeat_ms > lease_ms ? "silent"
+                                                                : "running";
+    items.push_back({{"id", p.id},
+                     {"host", p.host},
+                     {"pid", p.pid},
+                     {"role", p.role},
+                     {"threads", p.threads},
+                     {"version", p.version},
+                     {"started_at", time_json(p.started_ms)},
+                     {"heartbeat_at", time_json(p.heartbeat_ms)},
+                     {"stopped_at", time_json(p.stopped_ms)},
+                     {"status", status},
+                     {"holds", {{"jobs", p.jobs_held}, {"points", p.points_held}, {"studies", p.studies_held}}}});
+  }
+  return Json({{"backend", backend}, {"lease_s", static_cast<double>(lease_ms) / 1000.0}, {"items", std::move(items)}})
+      .dump();
+}
+
 std::string coefficients_document(const CoefficientTables& tables) {
   Json coefficients = Json::array();
   for (const study::CoefficientInfo& c : tables.coefficients) {

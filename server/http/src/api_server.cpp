@@ -147,6 +147,11 @@ void ApiServer::Impl::configure() {
   router.Get("/api/v1/health", guarded({}, [this](const httplib::Request&, httplib::Response& response) {
                reply(response, 200, codec::health_document(service.health()));
              }));
+  router.Get("/api/v1/workers", guarded({}, [this](const httplib::Request&, httplib::Response& response) {
+               reply(response, 200,
+                     codec::workers_document(service.processes(true), service.store_backend(), service.lease_ms(),
+                                             store::now_ms()));
+             }));
   router.Get("/api/v1/openapi.json", guarded({}, [this](const httplib::Request&, httplib::Response& response) {
                response.set_content(openapi, kJson);
              }));

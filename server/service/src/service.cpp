@@ -6,6 +6,7 @@
 #include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/server/codec/study_documents.hpp"
 #include "floatarm/server/codec/sweep_documents.hpp"
+#include "floatarm/server/service/process_identity.hpp"
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 #include "floatarm/study/sweep_spec.hpp"
@@ -66,7 +67,9 @@ void check_cancel(const store::CancelResult& result, const std::string& kind, st
   }
 }
 
-unsigned resolve_workers(unsigned workers) { return study::resolve_threads(workers); }
+unsigned resolve_workers(std::optional<unsigned> workers) {
+  return workers ? *workers : study::resolve_threads(0);
+}
 
 [[noreturn]] void queue_full(std::uint64_t queued, std::uint64_t units, std::uint64_t limit) {
   throw ServiceError(ErrorKind::QueueFull,
@@ -84,9 +87,12 @@ Service::Service(store::Store& store, ServiceLimits limits)
 
 Service::~Service() { stop(); }
 
-store::RecoveryReport Service::start() {
-  const store::RecoveryReport report = store_.recover(limits_.max_attempts);
-  pool_.start(limits_.workers);
+store::RecoveryReport Service::start(const std::string& role) {
+  // What dead processes held past their leases comes back now; what a live
+  // one holds (another process on this store) stays its own.
+  const store::RecoveryReport report = store_.expire_leases(limits_.max_attempts);
+  process_ = this_process(role, *limits_.workers);
+  pool_.start(*limits_.workers, process_);
   return report;
 }
 
@@ -221,6 +227,10 @@ store::SweepRow Service::cancel_sweep(std::int64_t id) {
 
 // ------------------------------------------------------------------ studies
 store::StudyRow Service::study(std::int64_t id) { return found(store_.study(id), "study", id); }
+
+std::vector<store::ProcessRow> Service::processes(bool include_stopped) {
+  return store_.processes(include_stopped);
+}
 
 store::PageOf<store::StudyRow> Service::studies(std::optional<store::State> state,
                                                 store::Page page) {

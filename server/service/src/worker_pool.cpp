@@ -4,10 +4,12 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 
 #include "floatarm/server/service/job_runner.hpp"
+#include "floatarm/server/service/process_identity.hpp"
 #include "floatarm/server/codec/sweep_documents.hpp"
 #include "floatarm/server/service/study_runner.hpp"
 #include "floatarm/study/sweep_runner.hpp"
@@ -16,8 +18,17 @@ namespace floatarm::server::service {
 namespace {
 
 // Idle workers look at the store again this often even without a notify
-// (another process may share the file; a cancel may have freed a slot).
+// (another process may share the store; a cancel may have freed a slot).
 constexpr auto kIdlePoll = std::chrono::milliseconds(200);
+// After a store error (the database is away), a worker waits twice as long
+// each time, up to this, before it tries again.
+constexpr auto kMaxBackOff = std::chrono::milliseconds(5000);
+
+// A third of the lease, so two heartbeats can be missed before it passes;
+// at most a second, so a cancel through another process is seen within one.
+std::chrono::milliseconds heartbeat_interval(store::TimeMs lease_ms) {
+  return std::chrono::milliseconds(std::clamp<store::TimeMs>(lease_ms / 3, 1, 1000));
+}
 
 unsigned max_running_studies(unsigned workers) { return workers >= 2 ? workers - 1 : 1; }
 
@@ -37,10 +48,44 @@ WorkerPool::WorkerPool(store::Store& store, const ServiceLimits& limits, SweepGr
 
 WorkerPool::~WorkerPool() { stop(); }
 
-void WorkerPool::start(unsigned workers) {
+void WorkerPool::start(unsigned workers, const store::ProcessInfo& process) {
+  process_ = process;
+  store_.register_process(process_);
   // Counted first: a worker's rotation reads the count while the others start.
   worker_count_.store(workers);
+  heartbeat_ = std::thread([this] { heartbeat_loop(); });
   for (unsigned k = 0; k < workers; ++k) threads_.emplace_back([this, k] { worker_loop(k + 1); });
+}
+
+void WorkerPool::heartbeat_loop() {
+  const auto interval = heartbeat_interval(store_.lease_ms());
+  for (;;) {
+    {
+      std::unique_lock lock(wake_mutex_);
+      if (wake_.wait_for(lock, interval, [&] { return stopping_; })) return;
+    }
+    try {
+      heartbeat_once();
+    } catch (const std::exception&) {
+      // The database is away: the runs go on; a lease that passes meanwhile
+      // is taken back and this run's result refused (store.hpp, fencing).
+    }
+  }
+}
+
+void WorkerPool::heartbeat_once() {
+  const std::vector<RunningUnits::Held> held = running_.held();
+  std::vector<store::HeldUnit> units;
+  units.reserve(held.size());
+  for (const RunningUnits::Held& h : held) units.push_back(h.unit);
+  const std::vector<store::LeaseStatus> statuses = store_.renew_leases(process_.id, units);
+  for (std::size_t i = 0; i < held.size() && i < statuses.size(); ++i) {
+    // Lost (taken back) or cancelled through another process: stop the run.
+    if (!statuses[i].held || statuses[i].cancel_requested) held[i].cancel();
+  }
+  // Any process takes back what a dead one held; each row moves once.
+  const store::RecoveryReport expired = store_.expire_leases(limits_.max_attempts);
+  if (expired.jobs_requeued + expired.points_requeued + expired.studies_requeued > 0) notify();
 }
 
 void WorkerPool::notify() {
@@ -61,6 +106,14 @@ void WorkerPool::stop() {
   running_.cancel_all();  // a unit registered after this sees stopping_ (stop_if_stopping)
   for (std::thread& t : threads_) t.join();
   threads_.clear();
+  if (heartbeat_.joinable()) {
+    heartbeat_.join();
+    try {
+      store_.unregister_process(process_.id);
+    } catch (const std::exception&) {
+      // The database is away: the row keeps its last heartbeat.
+    }
+  }
   worker_count_.store(0);
 }
 
@@ -77,7 +130,8 @@ void WorkerPool::stop_if_stopping(RunningUnits::Registration& running) {
 
 void WorkerPool::worker_loop(unsigned number) {
   lower_worker_priority();
-  const std::string worker = "pid " + std::to_string(::getpid()) + " worker " + std::to_string(number);
+  const std::string worker = worker_name(process_, number);
+  auto back_off = kIdlePoll;
   for (;;) {
     std::uint64_t generation = 0;
     {
@@ -86,15 +140,22 @@ void WorkerPool::worker_loop(unsigned number) {
       generation = wake_generation_;
     }
     bool worked = false;
+    bool failed = false;
     try {
       worked = claim_and_run(worker);
     } catch (const std::exception&) {
-      // A store error (disk full, I/O): the row stays as it was; try again later.
-      worked = false;
+      // A store error (disk full, I/O, the database away): the row stays as
+      // it was; try again later, backing off while the errors go on.
+      failed = true;
     }
-    if (worked) continue;
+    if (worked) {
+      back_off = kIdlePoll;
+      continue;
+    }
+    const auto wait = failed ? back_off : kIdlePoll;
+    back_off = failed ? std::min<std::chrono::milliseconds>(back_off * 2, kMaxBackOff) : kIdlePoll;
     std::unique_lock lock(wake_mutex_);
-    wake_.wait_for(lock, kIdlePoll, [&] { return stopping_ || wake_generation_ != generation; });
+    wake_.wait_for(lock, wait, [&] { return stopping_ || (!failed && wake_generation_ != generation); });
   }
 }
 
@@ -138,7 +199,7 @@ bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
     const std::optional<store::JobRow> job = store_.claim_job(worker);
     if (!job) return false;
     served();
-    run_job(*job, worker);
+    run_job(*job);
     return true;
   }
   if (kind == 1) {
@@ -166,12 +227,14 @@ bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
   const std::optional<store::StudyRow> study = store_.claim_study(worker);
   if (!study) return false;
   served();
-  run_study(*study, worker);
+  run_study(*study);
   return true;
 }
 
-void WorkerPool::run_job(const store::JobRow& job, const std::string& worker) {
-  RunningUnits::Registration running(running_, UnitKind::Job, job.id);
+void WorkerPool::run_job(const store::JobRow& job) {
+  const store::Claim claim = store::claim_of(job);
+  RunningUnits::Registration running(running_, UnitKind::Job, job.id,
+                                     store::HeldUnit{store::UnitKind::Job, job.id, 0, claim});
   stop_if_stopping(running);
   // A cancel between the claim and the registration found no token to stop.
   if (const std::optional<store::JobRow> row = store_.job(job.id); row && row->cancel_requested) {
@@ -179,14 +242,17 @@ void WorkerPool::run_job(const store::JobRow& job, const std::string& worker) {
   }
   const JobRun run = service::run_job(job.spec_json, limits_, &running.token());
   if (run.stopped) {
-    store_.release_job(job.id, worker);  // cancelled if asked, else queued again
+    store_.release_job(job.id, claim);  // cancelled if asked, else queued again
     return;
   }
-  store_.finish_job(job.id, worker, run.outcome);
+  store_.finish_job(job.id, claim, run.outcome);
 }
 
 void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker) {
-  RunningUnits::Registration running(running_, UnitKind::Sweep, sweep_id);
+  const store::Claim claim = store::claim_of(point);
+  RunningUnits::Registration running(
+      running_, UnitKind::Sweep, sweep_id,
+      store::HeldUnit{store::UnitKind::Point, sweep_id, point.index, claim});
   stop_if_stopping(running);
   store::PointOutcome outcome;
   try {
@@ -198,7 +264,7 @@ void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, 
         *grid, point.index, nullptr,
         core::RunLimits{&running.token(), limits_.max_simulated_time_s});
     if (result.stopped) {
-      store_.release_point(sweep_id, point.index, worker);  // cancelled if asked, else queued
+      store_.release_point(sweep_id, point.index, claim);  // cancelled if asked, else queued
       return;
     }
     outcome = codec::point_outcome(result);
@@ -207,23 +273,26 @@ void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, 
     outcome.state = store::State::Failed;
     outcome.error = e.what();
   }
+  outcome.attempt = claim.attempt;
   store_.finish_points(sweep_id, worker, {outcome});
 }
 
-void WorkerPool::run_study(const store::StudyRow& study, const std::string& worker) {
+void WorkerPool::run_study(const store::StudyRow& study) {
+  const store::Claim claim = store::claim_of(study);
   StudyRun run;
   {
-    RunningUnits::Registration running(running_, UnitKind::Study, study.id);
+    RunningUnits::Registration running(running_, UnitKind::Study, study.id,
+                                       store::HeldUnit{store::UnitKind::Study, study.id, 0, claim});
     stop_if_stopping(running);
     if (store_.study_cancel_requested(study.id)) running.cancel();
     // The token reaches each scenario of the running evaluation (core::RunLimits).
     run = run_stored_study(store_, study, limits_, running.token());
   }
   if (run.interrupted) {
-    store_.release_study(study.id, worker);
+    store_.release_study(study.id, claim);
     return;
   }
-  store_.finish_study(study.id, worker, run.outcome);
+  store_.finish_study(study.id, claim, run.outcome);
 }
 
 }  // namespace floatarm::server::service

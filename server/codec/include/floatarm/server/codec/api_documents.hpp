@@ -4,6 +4,7 @@
 // these return; it sees no JSON library.
 
 #include <string>
+#include <vector>
 
 #include "floatarm/server/codec/resources.hpp"
 #include "floatarm/server/store/rows.hpp"
@@ -15,6 +16,14 @@ std::string error_document(const std::string& message, const std::string& field)
 
 std::string submitted_document(const Submitted& submitted);
 std::string health_document(const Health& health);
+
+// GET /workers: {"backend", "lease_s", "items": [{"id", "host", "pid", "role",
+// "threads", "version", "started_at", "heartbeat_at", "stopped_at", "status":
+// "running" | "stopped" | "silent" (no heartbeat for a lease: it died or hangs;
+// what it held is taken back), "holds": {"jobs", "points", "studies"}}]}.
+// `now_ms` is the server's clock, against which "silent" is judged.
+std::string workers_document(const std::vector<store::ProcessRow>& processes, const std::string& backend,
+                             store::TimeMs lease_ms, store::TimeMs now_ms);
 
 // {"coefficients": [{"name", "symbol", "paper", "lower", "upper", "unit",
 // "equation", "meaning"}], "algorithms": [{"name", "nlopt", "kind": "local" |

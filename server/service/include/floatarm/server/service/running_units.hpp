@@ -1,16 +1,19 @@
 #pragma once
-// The stop tokens of the units the workers are running, by what a cancel
-// names: a job's id, a sweep's id (each of its running points), a study's id.
-// A cancel or a shutdown cancels them; each running scenario reads its token
-// between control periods (core::RunLimits), so it stops within milliseconds.
-// Thread-safe.
+// The units this process's workers are running: each with its stop token,
+// found by what a cancel names (a job's id, a sweep's id: each of its running
+// points, a study's id), and with the claim that holds it, whose lease the
+// heartbeat renews (worker_pool.hpp). A cancel, a shutdown or a lost lease
+// cancels the token; each running scenario reads it between control periods
+// (core::RunLimits), so it stops within milliseconds. Thread-safe.
 
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <tuple>
+#include <vector>
 
+#include "floatarm/server/store/rows.hpp"
 #include "floatarm/study/cancellation.hpp"
 
 namespace floatarm::server::service {
@@ -18,49 +21,68 @@ namespace floatarm::server::service {
 enum class UnitKind { Job, Sweep, Study };
 
 class RunningUnits {
+  struct Entry {
+    study::CancellationToken token;
+    store::HeldUnit held;
+  };
+
  public:
   // Registered while it lives.
   class Registration {
    public:
-    Registration(RunningUnits& units, UnitKind kind, std::int64_t id)
-        : units_(units), key_(kind, id), token_(std::make_shared<study::CancellationToken>()) {
+    // `held`: the unit and claim the heartbeat renews.
+    Registration(RunningUnits& units, UnitKind kind, std::int64_t id, store::HeldUnit held)
+        : units_(units), key_(kind, id), entry_(std::make_shared<Entry>()) {
+      entry_->held = std::move(held);
       std::lock_guard lock(units_.mutex_);
-      at_ = units_.tokens_.emplace(key_, token_);
+      at_ = units_.entries_.emplace(key_, entry_);
     }
     ~Registration() {
       std::lock_guard lock(units_.mutex_);
-      units_.tokens_.erase(at_);
+      units_.entries_.erase(at_);
     }
     Registration(const Registration&) = delete;
     Registration& operator=(const Registration&) = delete;
 
-    const study::CancellationToken& token() const { return *token_; }
-    void cancel() { token_->cancel(); }
+    const study::CancellationToken& token() const { return entry_->token; }
+    void cancel() { entry_->token.cancel(); }
 
    private:
-    using Key = std::tuple<UnitKind, std::int64_t>;
     RunningUnits& units_;
-    Key key_;
-    std::shared_ptr<study::CancellationToken> token_;
-    std::multimap<Key, std::shared_ptr<study::CancellationToken>>::iterator at_;
+    std::tuple<UnitKind, std::int64_t> key_;
+    std::shared_ptr<Entry> entry_;
+    std::multimap<std::tuple<UnitKind, std::int64_t>, std::shared_ptr<Entry>>::iterator at_;
   };
 
   // Every running unit of that kind and id (a sweep: all its running points).
   void cancel(UnitKind kind, std::int64_t id) {
     std::lock_guard lock(mutex_);
-    const auto [first, last] = tokens_.equal_range({kind, id});
-    for (auto it = first; it != last; ++it) it->second->cancel();
+    const auto [first, last] = entries_.equal_range({kind, id});
+    for (auto it = first; it != last; ++it) it->second->token.cancel();
   }
 
   void cancel_all() {
     std::lock_guard lock(mutex_);
-    for (auto& [key, token] : tokens_) token->cancel();
+    for (auto& [key, entry] : entries_) entry->token.cancel();
+  }
+
+  // What the heartbeat renews: each running unit's claim, and a way to stop it.
+  struct Held {
+    store::HeldUnit unit;
+    std::shared_ptr<Entry> entry;
+    void cancel() const { entry->token.cancel(); }
+  };
+  std::vector<Held> held() {
+    std::lock_guard lock(mutex_);
+    std::vector<Held> out;
+    out.reserve(entries_.size());
+    for (auto& [key, entry] : entries_) out.push_back(Held{entry->held, entry});
+    return out;
   }
 
  private:
   std::mutex mutex_;
-  std::multimap<std::tuple<UnitKind, std::int64_t>, std::shared_ptr<study::CancellationToken>>
-      tokens_;
+  std::multimap<std::tuple<UnitKind, std::int64_t>, std::shared_ptr<Entry>> entries_;
 };
 
 }  // namespace floatarm::server::service

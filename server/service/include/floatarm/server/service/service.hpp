@@ -27,8 +27,10 @@ class Service {
   Service(store::Store& store, ServiceLimits limits);
   ~Service();  // stop()
 
-  // Puts rows a previous process left running back in the queue, then starts the workers.
-  store::RecoveryReport start();
+  // Takes back what processes that died left running past their leases,
+  // registers this process (`role`: "serve" or "worker") and starts its
+  // heartbeat and workers (ServiceLimits::workers; 0 runs none).
+  store::RecoveryReport start(const std::string& role = "serve");
   void stop();
   // While no request arrives: the store's rebuildable memory goes back.
   void release_idle_memory();
@@ -67,6 +69,13 @@ class Service {
   codec::CoefficientTables coefficient_tables() const;
 
   const ServiceLimits& limits() const { return limits_; }
+  // This process as the store knows it (after start).
+  const store::ProcessInfo& process() const { return process_; }
+  // The processes sharing the store, newest first, with what each holds.
+  std::vector<store::ProcessRow> processes(bool include_stopped);
+  // The store's backend ("sqlite", "postgresql") and lease.
+  std::string store_backend() const { return store_.backend(); }
+  store::TimeMs lease_ms() const { return store_.lease_ms(); }
 
  private:
   // The submission an admission made: its resource, the replay of the key's
@@ -78,6 +87,7 @@ class Service {
 
   store::Store& store_;
   ServiceLimits limits_;
+  store::ProcessInfo process_;
   SweepGrids grids_;
   AggregatesCache aggregates_;
   WorkerPool pool_;

@@ -1,8 +1,16 @@
 #pragma once
-// The worker threads of `floatarm serve`. Each worker claims one unit at a
-// time from the store (a job, a sweep point or a whole study), runs it and
-// writes its outcome; nothing is handed out in memory, so what a crash
-// interrupts is still a `running` row that the next start puts back.
+// The worker threads of `floatarm serve` and `floatarm worker`. Each worker
+// claims one unit at a time from the store (a job, a sweep point or a whole
+// study), runs it and writes its outcome; nothing is handed out in memory.
+//
+// Leases (store.hpp): every claim holds a lease that this pool's heartbeat
+// thread renews for all its running units in one call, every third of the
+// lease (at most every second, so a cancel made through another process
+// reaches a run here within a second). What a crash or a hang interrupts is
+// a `running` row whose lease passes; the heartbeat of any process sharing
+// the store then takes it back (expire_leases), the attempt counted. A run
+// whose lease was taken back is stopped and writes nothing (its claim is
+// fenced out anyway).
 //
 // Fairness: the queues are served in rotation, one unit each: the job queue
 // (FIFO), then each sweep with queued points (oldest first), then the study
@@ -41,7 +49,10 @@ class WorkerPool {
   WorkerPool(store::Store& store, const ServiceLimits& limits, SweepGrids& grids);
   ~WorkerPool();  // stop()
 
-  void start(unsigned workers);
+  // Registers `process` with the store, starts its heartbeat and `workers`
+  // worker threads (0: a front end only; it still heartbeats and expires
+  // the leases of dead processes).
+  void start(unsigned workers, const store::ProcessInfo& process);
   void notify();  // new work was queued
   // Stops claiming and stops every running unit within milliseconds: jobs
   // and points go back to the queue, studies keep their evaluations and
@@ -60,12 +71,14 @@ class WorkerPool {
   using QueueKey = std::tuple<int, std::int64_t>;
 
   void worker_loop(unsigned number);
+  void heartbeat_loop();
+  void heartbeat_once();
   bool claim_and_run(const std::string& worker);  // false when nothing was claimed
   std::vector<QueueKey> queues_in_rotation();
   bool try_queue(const QueueKey& queue, const std::string& worker);
-  void run_job(const store::JobRow& job, const std::string& worker);
+  void run_job(const store::JobRow& job);  // under the claim the row carries
   void run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker);
-  void run_study(const store::StudyRow& study, const std::string& worker);
+  void run_study(const store::StudyRow& study);
   // After a unit is registered: a stop that came before it reaches it too.
   void stop_if_stopping(RunningUnits::Registration& running);
 
@@ -73,6 +86,8 @@ class WorkerPool {
   const ServiceLimits& limits_;
   SweepGrids& grids_;
   std::vector<std::thread> threads_;  // touched by start() and stop() only
+  std::thread heartbeat_;
+  store::ProcessInfo process_;
   std::atomic<unsigned> worker_count_{0};
 
   std::mutex wake_mutex_;
