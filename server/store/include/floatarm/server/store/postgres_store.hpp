@@ -85,8 +85,11 @@ class PostgresStore final : public Store {
   PageOf<StudyRow> studies(std::optional<State> state, Page page) override;
   CancelResult cancel_study(std::int64_t id) override;
 
- private:
+  // The pool, options and shared helpers (src/postgresql/store_impl.hpp);
+  // named here so the backend's free functions can take it, opaque to callers.
   struct Impl;
+
+ private:
   std::unique_ptr<Impl> impl_;
 };
 
