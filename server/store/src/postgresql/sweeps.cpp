@@ -1,0 +1,252 @@
+// Sweeps and their points: submission, claims, results, cancellation and
+// release. Every statement that moves points between states changes the
+// sweep's counters (and state) in the same statement, as the SQLite backend
+// does in the same transaction.
+//
+// Lock order: every write to a sweep's points first locks the sweep's row
+// (FOR NO KEY UPDATE, in the statement's first CTE, which the point scan
+// depends on), then the points. Claims, finishes, cancels, releases and
+// lease expiry all need the counter row anyway; taking it first makes one
+// order for all of them, so they never deadlock and a cancel cannot miss a
+// point a concurrent release queues again. The points are still claimed FOR
+// UPDATE SKIP LOCKED (renew_leases locks points without the sweep). Claims
+// of one sweep are serialised on its row for the length of one statement.
+#include <stdexcept>
+#include <string>
+
+#include "store_impl.hpp"
+
+namespace floatarm::server::store {
+namespace {
+
+// Rows per INSERT when a sweep's points are stored (arrays of this many
+// values per parameter; a 10^6-point sweep is 200 statements).
+constexpr std::size_t kInsertBatch = 5000;
+
+// "Ends the sweep when nothing is left", as SET clauses over new counter
+// values given as SQL: the state and finished_ms columns. SET expressions
+// read the row as it was, so a statement that requests the cancel itself
+// says so through `cancelling`.
+std::string settle_sql(const std::string& new_queued, const std::string& new_running,
+                       const std::string& cancelling = "s.cancel_requested") {
+  const std::string ends = "(" + new_queued + ") = 0 AND (" + new_running +
+                           ") = 0 AND s.state IN ('queued', 'running')";
+  return "state = CASE WHEN " + ends +
+         " THEN CASE WHEN " + cancelling + " THEN 'cancelled' ELSE 'succeeded' END "
+         "WHEN s.state = 'queued' AND (" + new_running + ") > 0 THEN 'running' ELSE s.state END, "
+         "finished_ms = CASE WHEN " + ends + " THEN clock.ms ELSE s.finished_ms END";
+}
+
+void insert_points(pg::Connection& connection, std::int64_t sweep_id,
+                   const std::vector<NewPoint>& points) {
+  for (std::size_t begin = 0; begin < points.size(); begin += kInsertBatch) {
+    const std::size_t end = std::min(points.size(), begin + kInsertBatch);
+    pg::ArrayLiteral index, mass_ratio, target_x, target_y, target_z, schedule;
+    for (std::size_t i = begin; i < end; ++i) {
+      index.add(points[i].index);
+      mass_ratio.add(points[i].mass_ratio);
+      target_x.add(points[i].target_x_m);
+      target_y.add(points[i].target_y_m);
+      target_z.add(points[i].target_z_m);
+      schedule.add(points[i].schedule_index);
+    }
+    connection.exec(
+        "INSERT INTO sweep_points (sweep_id, point_index, mass_ratio, target_x_m, target_y_m, "
+        "target_z_m, schedule_index) SELECT $1::bigint, * FROM unnest($2::bigint[], "
+        "$3::float8[], $4::float8[], $5::float8[], $6::float8[], $7::int[])",
+        pg::Params()
+            .add(sweep_id)
+            .add_array(index.finish())
+            .add_array(mass_ratio.finish())
+            .add_array(target_x.finish())
+            .add_array(target_y.finish())
+            .add_array(target_z.finish())
+            .add_array(schedule.finish()));
+  }
+}
+
+}  // namespace
+
+Admission PostgresStore::admit_sweep(const std::string& spec_json,
+                                     const std::vector<NewPoint>& points,
+                                     std::uint64_t queue_limit,
+                                     const std::optional<IdempotencyKey>& key) {
+  return admit(*impl_, points.size(), queue_limit, key, [&](pg::Connection& connection) {
+    // A sweep without points is done at once.
+    const pg::Result inserted = connection.exec(
+        std::string("WITH ") + kClockCte +
+            " INSERT INTO sweeps (spec_json, total_points, created_ms, queued, state, finished_ms) "
+            "SELECT $1, $2::bigint, clock.ms, $2::bigint, "
+            "CASE WHEN $2::bigint = 0 THEN 'succeeded' ELSE 'queued' END, "
+            "CASE WHEN $2::bigint = 0 THEN clock.ms ELSE 0 END FROM clock RETURNING id",
+        pg::Params().add(spec_json).add(static_cast<std::uint64_t>(points.size())));
+    const std::int64_t id = inserted.int64(0, 0);
+    insert_points(connection, id, points);
+    return id;
+  });
+}
+
+std::vector<std::int64_t> PostgresStore::sweeps_with_queued_points() {
+  return impl_->run([](pg::Connection& connection) {
+    const pg::Result found = connection.exec(
+        "SELECT id FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
+        "AND NOT cancel_requested ORDER BY id");
+    std::vector<std::int64_t> ids;
+    for (int i = 0; i < found.rows(); ++i) ids.push_back(found.int64(i, 0));
+    return ids;
+  });
+}
+
+std::vector<PointRow> PostgresStore::claim_points(std::int64_t sweep_id, const std::string& worker,
+                                                  std::uint64_t limit) {
+  if (limit == 0) return {};
+  return impl_->run([&](pg::Connection& connection) {
+    // One statement: the sweep's row, the lowest queued points (SKIP LOCKED),
+    // the points running under the worker with their lease, and the counters.
+    const pg::Result claimed = connection.exec(
+        std::string("WITH ") + kClockCte +
+            ", sweep AS MATERIALIZED (SELECT id AS locked_id FROM sweeps WHERE id = $1 "
+            "FOR NO KEY UPDATE), "
+            "picked AS MATERIALIZED (SELECT point_index AS picked_index FROM sweep_points "
+            "WHERE sweep_id = (SELECT locked_id FROM sweep) AND state = 'queued' "
+            "ORDER BY point_index LIMIT $3::bigint FOR UPDATE SKIP LOCKED), "
+            "claimed AS (UPDATE sweep_points SET state = 'running', attempts = attempts + 1, "
+            "worker = $2, started_ms = clock.ms, finished_ms = 0, "
+            "lease_expires_ms = clock.ms + $4::bigint FROM picked, clock "
+            "WHERE sweep_id = $1 AND point_index = picked.picked_index RETURNING " +
+            pg::kPointColumns +
+            "), n AS (SELECT COUNT(*) AS claimed_count FROM claimed), "
+            "counted AS (UPDATE sweeps s SET queued = s.queued - n.claimed_count, "
+            "running = s.running + n.claimed_count, "
+            "state = CASE WHEN s.state = 'queued' THEN 'running' ELSE s.state END, "
+            "started_ms = CASE WHEN s.state = 'queued' THEN clock.ms ELSE s.started_ms END "
+            "FROM n, clock WHERE s.id = $1 AND n.claimed_count > 0) "
+            "SELECT * FROM claimed ORDER BY point_index",
+        pg::Params()
+            .add(sweep_id)
+            .add(worker)
+            .add(sql_limit(limit))
+            .add(std::int64_t{impl_->options.lease_ms}));
+    std::vector<PointRow> rows;
+    rows.reserve(static_cast<std::size_t>(claimed.rows()));
+    for (int i = 0; i < claimed.rows(); ++i) rows.push_back(pg::read_point(claimed, i));
+    return rows;
+  });
+}
+
+std::uint64_t PostgresStore::finish_points(std::int64_t sweep_id, const std::string& worker,
+                                           const std::vector<PointOutcome>& outcomes) {
+  for (const PointOutcome& outcome : outcomes) {
+    if (outcome.state != State::Succeeded && outcome.state != State::Failed) {
+      throw std::logic_error("finish_points: an outcome must be succeeded or failed");
+    }
+  }
+  if (outcomes.empty()) return 0;
+  pg::ArrayLiteral index, attempt, state, error, error_field, result_json, wall_time, cached;
+  for (const PointOutcome& outcome : outcomes) {
+    index.add(outcome.index);
+    attempt.add(outcome.attempt);
+    state.add(to_string(outcome.state));
+    error.add(outcome.error);
+    error_field.add(outcome.error_field);
+    result_json.add(outcome.result_json);
+    wall_time.add(outcome.wall_time_s);
+    cached.add(outcome.cached);
+  }
+  const pg::Params params = pg::Params()
+                                .add(sweep_id)
+                                .add(worker)
+                                .add_array(index.finish())
+                                .add_array(attempt.finish())
+                                .add_array(state.finish())
+                                .add_array(error.finish())
+                                .add_array(error_field.finish())
+                                .add_array(result_json.finish())
+                                .add_array(wall_time.finish())
+                                .add_array(cached.finish());
+  return impl_->run([&](pg::Connection& connection) {
+    // The whole batch in one statement: only a point running under this
+    // worker with the outcome's attempt changes (a late or repeated result
+    // is dropped), then the counters and, when nothing is left, the sweep's end.
+    const pg::Result finished = connection.exec(
+        std::string("WITH ") + kClockCte +
+            ", sweep AS MATERIALIZED (SELECT id AS locked_id FROM sweeps WHERE id = $1 "
+            "FOR NO KEY UPDATE), "
+            "outcome AS (SELECT * FROM unnest($3::bigint[], $4::int[], $5::text[], $6::text[], "
+            "$7::text[], $8::text[], $9::float8[], $10::boolean[]) AS o(o_index, o_attempt, "
+            "o_state, o_error, o_error_field, o_result_json, o_wall_time_s, o_cached)), "
+            "finished AS (UPDATE sweep_points SET state = o_state, finished_ms = clock.ms, "
+            "error = o_error, error_field = o_error_field, result_json = o_result_json, "
+            "wall_time_s = o_wall_time_s, cached = o_cached, lease_expires_ms = 0 "
+            "FROM outcome, clock WHERE sweep_id = (SELECT locked_id FROM sweep) "
+            "AND point_index = o_index AND state = 'running' AND worker = $2 "
+            "AND attempts = o_attempt RETURNING state), "
+            "delta AS (SELECT COUNT(*) AS n, COUNT(*) FILTER (WHERE state = 'succeeded') AS ok, "
+            "COUNT(*) FILTER (WHERE state = 'failed') AS bad FROM finished), "
+            "counted AS (UPDATE sweeps s SET running = s.running - delta.n, "
+            "succeeded = s.succeeded + delta.ok, failed = s.failed + delta.bad, " +
+            settle_sql("s.queued", "s.running - delta.n") +
+            " FROM delta, clock WHERE s.id = $1 AND delta.n > 0) "
+            "SELECT n FROM delta",
+        params);
+    return finished.uint64(0, 0);
+  });
+}
+
+CancelResult PostgresStore::cancel_sweep(std::int64_t id) {
+  return impl_->run([&](pg::Connection& connection) {
+    const pg::Result cancelled = connection.exec(
+        std::string("WITH ") + kClockCte +
+            ", sweep AS MATERIALIZED (SELECT id AS locked_id, state AS old_state FROM sweeps "
+            "WHERE id = $1 FOR NO KEY UPDATE), "
+            "open_sweep AS (SELECT locked_id FROM sweep WHERE old_state IN ('queued', 'running')), "
+            "points AS (UPDATE sweep_points SET state = 'cancelled', finished_ms = clock.ms "
+            "FROM clock WHERE sweep_id = (SELECT locked_id FROM open_sweep) AND state = 'queued' "
+            "RETURNING 1), "
+            "n AS (SELECT COUNT(*) AS c FROM points), "
+            "changed AS (UPDATE sweeps s SET cancel_requested = true, queued = s.queued - n.c, "
+            "cancelled = s.cancelled + n.c, " +
+            settle_sql("s.queued - n.c", "s.running", "true") +
+            " FROM n, clock WHERE s.id = (SELECT locked_id FROM open_sweep) RETURNING s.state) "
+            "SELECT (SELECT old_state FROM sweep), (SELECT state FROM changed)",
+        pg::Params().add(id));
+    CancelResult result;
+    if (cancelled.is_null(0, 0)) return result;
+    result.found = true;
+    result.state = pg::read_state(cancelled, 0, 0);
+    result.conflict = is_final(result.state);
+    if (!result.conflict) result.state = pg::read_state(cancelled, 0, 1);
+    return result;
+  });
+}
+
+bool PostgresStore::release_point(std::int64_t sweep_id, std::uint64_t index, const Claim& claim) {
+  return impl_->run([&](pg::Connection& connection) {
+    // A stop is not a failure: the attempt is given back; cancelled instead
+    // if the sweep's cancel was requested (read from the locked row, so a
+    // cancel committed just before is seen).
+    const pg::Result released = connection.exec(
+        std::string("WITH ") + kClockCte +
+            ", sweep AS MATERIALIZED (SELECT id AS locked_id, cancel_requested AS cancelling "
+            "FROM sweeps WHERE id = $1 FOR NO KEY UPDATE), "
+            "released AS (UPDATE sweep_points SET "
+            "state = CASE WHEN cancelling THEN 'cancelled' ELSE 'queued' END, "
+            "attempts = CASE WHEN cancelling THEN attempts ELSE GREATEST(attempts - 1, 0) END, "
+            "worker = CASE WHEN cancelling THEN worker ELSE '' END, "
+            "started_ms = CASE WHEN cancelling THEN started_ms ELSE 0 END, "
+            "finished_ms = CASE WHEN cancelling THEN clock.ms ELSE 0 END, lease_expires_ms = 0 "
+            "FROM sweep, clock WHERE sweep_id = sweep.locked_id AND point_index = $2::bigint "
+            "AND state = 'running' AND worker = $3 AND attempts = $4::int RETURNING state), "
+            "delta AS (SELECT COUNT(*) AS n, COUNT(*) FILTER (WHERE state = 'queued') AS q, "
+            "COUNT(*) FILTER (WHERE state = 'cancelled') AS c FROM released), "
+            "counted AS (UPDATE sweeps s SET running = s.running - delta.n, "
+            "queued = s.queued + delta.q, cancelled = s.cancelled + delta.c, " +
+            settle_sql("s.queued + delta.q", "s.running - delta.n") +
+            " FROM delta, clock WHERE s.id = $1 AND delta.n > 0) "
+            "SELECT n FROM delta",
+        pg::Params().add(sweep_id).add(index).add(claim.worker).add(claim.attempt));
+    return released.uint64(0, 0) > 0;
+  });
+}
+
+}  // namespace floatarm::server::store
