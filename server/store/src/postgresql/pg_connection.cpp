@@ -15,10 +15,16 @@ std::string format_double(double value) {
   return buffer;
 }
 
-// libpq's messages end in a newline; ours are one line.
+// libpq's messages span lines ("server closed the connection
+// unexpectedly\n\tThis probably means..."); ours are one line.
 std::string trimmed(const char* message) {
-  std::string text = message ? message : "";
-  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  std::string text;
+  for (const char* c = message ? message : ""; *c != '\0'; ++c) {
+    const bool space = *c == '\n' || *c == '\t';
+    if (space && (text.empty() || text.back() == ' ')) continue;
+    text += space ? ' ' : *c;
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
   return text;
 }
 
