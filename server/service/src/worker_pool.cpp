@@ -18,8 +18,11 @@ namespace floatarm::server::service {
 namespace {
 
 // Idle workers look at the store again this often even without a notify
-// (another process may share the store; a cancel may have freed a slot).
+// (another process may share the store; a cancel may have freed a slot)...
 constexpr auto kIdlePoll = std::chrono::milliseconds(200);
+// ... or this often when the store announces work itself (LISTEN/NOTIFY), so
+// a hundred idle workers cost their database little.
+constexpr auto kIdlePollWithNotifications = std::chrono::milliseconds(2000);
 // After a store error (the database is away), a worker waits twice as long
 // each time, up to this, before it tries again.
 constexpr auto kMaxBackOff = std::chrono::milliseconds(5000);
@@ -54,6 +57,7 @@ void WorkerPool::start(unsigned workers, const store::ProcessInfo& process) {
   // Counted first: a worker's rotation reads the count while the others start.
   worker_count_.store(workers);
   heartbeat_ = std::thread([this] { heartbeat_loop(); });
+  if (store_.notifies() && workers > 0) listener_ = std::thread([this] { listen_loop(); });
   for (unsigned k = 0; k < workers; ++k) threads_.emplace_back([this, k] { worker_loop(k + 1); });
 }
 
@@ -70,6 +74,27 @@ void WorkerPool::heartbeat_loop() {
       // The database is away: the runs go on; a lease that passes meanwhile
       // is taken back and this run's result refused (store.hpp, fencing).
     }
+  }
+}
+
+void WorkerPool::listen_loop() {
+  auto back_off = kIdlePoll;
+  for (;;) {
+    {
+      std::lock_guard lock(wake_mutex_);
+      if (stopping_) return;
+    }
+    try {
+      // Short waits, so a stop is seen within a quarter of a second.
+      if (store_.wait_for_work(250)) notify();
+      back_off = kIdlePoll;
+      continue;
+    } catch (const std::exception&) {
+      // The database is away: the workers poll (and back off) meanwhile.
+    }
+    std::unique_lock lock(wake_mutex_);
+    if (wake_.wait_for(lock, back_off, [&] { return stopping_; })) return;
+    back_off = std::min<std::chrono::milliseconds>(back_off * 2, kMaxBackOff);
   }
 }
 
@@ -106,6 +131,7 @@ void WorkerPool::stop() {
   running_.cancel_all();  // a unit registered after this sees stopping_ (stop_if_stopping)
   for (std::thread& t : threads_) t.join();
   threads_.clear();
+  if (listener_.joinable()) listener_.join();
   if (heartbeat_.joinable()) {
     heartbeat_.join();
     try {
@@ -152,7 +178,8 @@ void WorkerPool::worker_loop(unsigned number) {
       back_off = kIdlePoll;
       continue;
     }
-    const auto wait = failed ? back_off : kIdlePoll;
+    const auto idle_poll = store_.notifies() ? kIdlePollWithNotifications : kIdlePoll;
+    const auto wait = failed ? back_off : idle_poll;
     back_off = failed ? std::min<std::chrono::milliseconds>(back_off * 2, kMaxBackOff) : kIdlePoll;
     std::unique_lock lock(wake_mutex_);
     wake_.wait_for(lock, wait, [&] { return stopping_ || (!failed && wake_generation_ != generation); });

@@ -135,6 +135,10 @@ RecoveryReport PostgresStore::expire_leases(int max_attempts) {
   });
   report.points_requeued = points.uint64(0, 0);
   report.points_abandoned = points.uint64(0, 1);
+  if (report.jobs_requeued + report.points_requeued + report.studies_requeued > 0) {
+    // Idle workers in every process take them now, not at their next poll.
+    impl_->run([](pg::Connection& connection) { return connection.exec(kNotifyWork).rows(); });
+  }
   return report;
 }
 

@@ -116,6 +116,11 @@ class Connection {
 
   // False once the connection broke: the pool drops it.
   bool healthy() const;
+
+  // LISTEN/NOTIFY (listener.cpp): waits up to `timeout_ms` for a
+  // notification on a channel this connection LISTENs to; true when one (or
+  // more) arrived. Throws Error when the connection breaks.
+  bool wait_for_notification(int timeout_ms);
   const std::string& redacted() const { return redacted_; }
 
  private:

@@ -90,6 +90,7 @@ Admission admit(PostgresStore::Impl& impl, std::uint64_t units, std::uint64_t qu
       }
       const std::int64_t id = insert(connection);
       if (!key || record_key(connection, *key, id)) {
+        connection.exec(kNotifyWork);  // idle workers everywhere wake at the commit
         transaction.commit();
         admission.id = id;
         return admission;

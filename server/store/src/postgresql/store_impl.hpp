@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -26,7 +28,8 @@ inline constexpr const char* kClockCte = "clock AS MATERIALIZED (SELECT " FLOATA
 
 struct PostgresStore::Impl {
   Impl(const StoreLocation& where, const StoreOptions& store_options)
-      : redacted(where.redacted), options(store_options), pool(where.text, where.redacted) {}
+      : redacted(where.redacted), conninfo(where.text), options(store_options),
+        pool(where.text, where.redacted) {}
 
   // Runs `work` on a pooled connection, again (up to 5 times) when
   // PostgreSQL aborted it as a deadlock or serialization failure, which
@@ -46,10 +49,19 @@ struct PostgresStore::Impl {
   }
 
   std::string redacted;
+  std::string conninfo;  // as given (may hold a password: never printed)
   StoreOptions options;
   pg::ConnectionPool pool;
   int version = 0;
+  // The LISTEN connection of wait_for_work, its own (notifications.cpp).
+  std::mutex listener_mutex;
+  std::unique_ptr<pg::Connection> listener;
 };
+
+// The channel submissions and requeues NOTIFY, and the statement that does
+// (delivered when its transaction commits, to every process listening).
+inline constexpr const char* kWorkChannel = "floatarm_work";
+inline constexpr const char* kNotifyWork = "SELECT pg_notify('floatarm_work', '')";
 
 // The units of the one lifecycle (lifecycle.hpp).
 inline constexpr pg::UnitTable kJobsTable{"jobs", pg::kJobColumns, pg::kJobListColumns, true};

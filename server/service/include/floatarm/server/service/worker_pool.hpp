@@ -12,6 +12,12 @@
 // whose lease was taken back is stopped and writes nothing (its claim is
 // fenced out anyway).
 //
+// Waking: a submission in this process wakes its idle workers at once
+// (notify); one in another process reaches them through the store's
+// notifications (PostgreSQL's LISTEN/NOTIFY, a listener thread here) or the
+// workers' polling, every 200 ms without notifications, every 2 s with them
+// (a notification is lost while disconnected: polling stays as the fallback).
+//
 // Fairness: the queues are served in rotation, one unit each: the job queue
 // (FIFO), then each sweep with queued points (oldest first), then the study
 // queue, then around again. A 100 000-point sweep therefore delays a single
@@ -72,6 +78,7 @@ class WorkerPool {
 
   void worker_loop(unsigned number);
   void heartbeat_loop();
+  void listen_loop();  // wakes idle workers on the store's notifications
   void heartbeat_once();
   bool claim_and_run(const std::string& worker);  // false when nothing was claimed
   std::vector<QueueKey> queues_in_rotation();
@@ -87,6 +94,7 @@ class WorkerPool {
   SweepGrids& grids_;
   std::vector<std::thread> threads_;  // touched by start() and stop() only
   std::thread heartbeat_;
+  std::thread listener_;
   store::ProcessInfo process_;
   std::atomic<unsigned> worker_count_{0};
 

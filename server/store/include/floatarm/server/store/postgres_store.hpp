@@ -35,6 +35,8 @@ class PostgresStore final : public Store {
                                         const std::vector<HeldUnit>& held) override;
   RecoveryReport expire_leases(int max_attempts) override;
   std::vector<ProcessRow> processes(bool include_stopped) override;
+  bool notifies() const override { return true; }
+  bool wait_for_work(int timeout_ms) override;
 
   std::uint64_t queued_units() override;
   std::uint64_t running_units() override;

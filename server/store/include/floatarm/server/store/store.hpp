@@ -79,6 +79,20 @@ class Store {
   // Processes newest first, each with the units it holds now.
   virtual std::vector<ProcessRow> processes(bool include_stopped) = 0;
 
+  // -- waking idle workers
+  // Whether another process's submission can wake wait_for_work
+  // (PostgreSQL: LISTEN/NOTIFY). Without it, idle workers poll.
+  virtual bool notifies() const { return false; }
+  // Waits up to `timeout_ms` for work announced by any process (a submission
+  // or units queued again by expire_leases); true when some was, or may have
+  // been missed (a notification is lost while the listener is disconnected,
+  // so a reconnect answers true). Throws when the database cannot be reached;
+  // the caller backs off and polls. Without notifications: false at once.
+  virtual bool wait_for_work(int timeout_ms) {
+    (void)timeout_ms;
+    return false;
+  }
+
   // Units waiting: queued jobs + queued points + queued studies.
   virtual std::uint64_t queued_units() = 0;
   virtual std::uint64_t running_units() = 0;
