@@ -25,11 +25,27 @@ target_compile_definitions(floatarm_server_tests PRIVATE
 add_dependencies(floatarm_server_tests floatarm)
 gtest_discover_tests(floatarm_server_tests DISCOVERY_TIMEOUT 60)
 
-# The SQLite store on temporary files.
+# A throwaway PostgreSQL server for tests (tests/support/postgres_server.hpp),
+# with a database per test; libpq also reads the rows back independently.
+if(FLOATARM_WITH_POSTGRESQL)
+  find_package(PostgreSQL REQUIRED)
+  add_library(floatarm_test_postgres STATIC ${CMAKE_CURRENT_SOURCE_DIR}/support/postgres_server.cpp)
+  target_include_directories(floatarm_test_postgres PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(floatarm_test_postgres PUBLIC PostgreSQL::PostgreSQL GTest::gtest)
+endif()
+
+# The store on temporary SQLite files and, with FLOATARM_WITH_POSTGRESQL, on
+# PostgreSQL databases of a throwaway server (postgres_*_test.cpp need it).
 file(GLOB FLOATARM_STORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/store/*_test.cpp)
+if(NOT FLOATARM_WITH_POSTGRESQL)
+  list(FILTER FLOATARM_STORE_TESTS EXCLUDE REGEX "/postgres_[^/]*_test\\.cpp$")
+endif()
 if(FLOATARM_STORE_TESTS)
   add_executable(floatarm_store_tests ${FLOATARM_STORE_TESTS})
   target_link_libraries(floatarm_store_tests PRIVATE floatarm_store GTest::gtest_main)
+  if(FLOATARM_WITH_POSTGRESQL)
+    target_link_libraries(floatarm_store_tests PRIVATE floatarm_test_postgres)
+  endif()
   # The SQLite backend's internals (group_commit.hpp, the connection pool) are tested directly too.
   target_include_directories(floatarm_store_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
                                                           ${PROJECT_SOURCE_DIR}/server/store/src/sqlite)
