@@ -8,6 +8,10 @@ packages=(
   clang libclang-rt-dev
   libeigen3-dev libboost-dev libnlopt-cxx-dev
   nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev
+  # PostgreSQL: libpq for the store's second backend, the 15 server for its
+  # tests (each test run starts a private one; any default cluster the package
+  # makes is left alone).
+  libpq-dev postgresql-15 postgresql-common
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev
   chromium

@@ -9,6 +9,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# The store's PostgreSQL tests fail rather than skip when no server can be
+# had: CI must not pass by leaving the second backend untested. ctest runs
+# under scripts/with-postgres.sh, so its per-test processes share one
+# throwaway server (a database each) instead of an initdb each.
+export FLOATARM_REQUIRE_POSTGRES=1
+
 jobs=$(nproc 2>/dev/null || echo 2)
 started=$(date +%s)
 
@@ -19,7 +25,7 @@ echo "== release build (-Werror)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DFLOATARM_WERROR=ON > /dev/null
 cmake --build build -j"$jobs"
 echo "== release tests"
-ctest --test-dir build --output-on-failure -j"$jobs"
+bash scripts/with-postgres.sh ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== fuzz targets (clang, libFuzzer + ASan/UBSan; 30 s each on the seed corpus)"
 fuzz_started=$(date +%s)
@@ -36,6 +42,6 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS
 cmake --build build-sanitize -j"$jobs"
 echo "== sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
+  bash scripts/with-postgres.sh ctest --test-dir build-sanitize --output-on-failure -j"$jobs"
 
 echo "== all tests passed in $(( $(date +%s) - started )) s"
