@@ -372,7 +372,12 @@ std::string PostgresServer::create_database(const std::string& hint) {
     const unsigned char u = static_cast<unsigned char>(c);
     name += std::isalnum(u) ? static_cast<char>(std::tolower(u)) : '_';
   }
-  name += "_" + std::to_string(getpid()) + "_" + std::to_string(counter.fetch_add(1));
+  // Appended piece by piece: GCC 12 at -O2 warns (-Wrestrict, a false
+  // positive) on "_" + std::to_string(...).
+  name += '_';
+  name += std::to_string(getpid());
+  name += '_';
+  name += std::to_string(counter.fetch_add(1));
   Connection admin(conninfo("postgres"));
   admin.run("CREATE DATABASE " + quote_identifier(name));
   return name;
