@@ -63,9 +63,12 @@ std::string uri_scheme(std::string_view text) {
 
 // The URI's password ("user:secret@host", "?password=secret") as "***".
 std::string redact_uri(std::string text) {
-  const std::size_t authority = text.find("://");
-  if (authority != std::string::npos) {
-    const std::size_t begin = authority + 3;
+  // After "scheme://", or after "scheme:" when the "//" was forgotten
+  // ("postgresql:u:secret@h/d" is refused, and its message must not show it).
+  const std::size_t slashes = text.find("://");
+  const std::size_t authority = slashes != std::string::npos ? slashes + 3 : text.find(':') + 1;
+  if (authority != 0) {
+    const std::size_t begin = authority;
     const std::size_t end = std::min(text.find_first_of("/?", begin), text.size());
     const std::size_t at = text.rfind('@', end == 0 ? 0 : end - 1);
     if (at != std::string::npos && at >= begin) {
