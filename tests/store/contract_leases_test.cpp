@@ -54,9 +54,9 @@ bool no_moves(const RecoveryReport& r) {
          0;
 }
 
-class StoreLeases : public testing::StoreContract {};
+class StoreFencing : public testing::StoreContract {};
 
-TEST_P(StoreLeases, AClaimTakesALeaseByTheDatabaseClock) {
+TEST_P(StoreFencing, AClaimTakesALeaseByTheDatabaseClock) {
   Store& s = store(short_lease(5000));
   EXPECT_EQ(s.lease_ms(), 5000);
   s.insert_job("{}");
@@ -75,7 +75,7 @@ TEST_P(StoreLeases, AClaimTakesALeaseByTheDatabaseClock) {
 
 // The heart of fencing: after its lease was taken back, the first claim's
 // finish and release change nothing, and the second claim's outcome stands.
-TEST_P(StoreLeases, AnExpiredJobClaimCannotFinishOrReleaseTheNextAttempt) {
+TEST_P(StoreFencing, AnExpiredJobClaimCannotFinishOrReleaseTheNextAttempt) {
   Store& s = store(short_lease());
   const auto id = s.insert_job("{}");
   const auto first = s.claim_job("w1");
@@ -120,7 +120,7 @@ TEST_P(StoreLeases, AnExpiredJobClaimCannotFinishOrReleaseTheNextAttempt) {
 
 // Fencing is on the attempt too: the same worker name claiming again does
 // not make its old claim valid.
-TEST_P(StoreLeases, TheSameWorkersEarlierAttemptIsFencedToo) {
+TEST_P(StoreFencing, TheSameWorkersEarlierAttemptIsFencedToo) {
   Store& s = store(short_lease());
   const auto id = s.insert_job("{}");
   const auto first = s.claim_job("w");
@@ -139,7 +139,7 @@ TEST_P(StoreLeases, TheSameWorkersEarlierAttemptIsFencedToo) {
   EXPECT_EQ(row->attempts, first->attempts) << "a release gives its attempt back";
 }
 
-TEST_P(StoreLeases, AnExpiredPointClaimCannotFinishOrReleaseTheNextAttempt) {
+TEST_P(StoreFencing, AnExpiredPointClaimCannotFinishOrReleaseTheNextAttempt) {
   Store& s = store(short_lease());
   const auto sweep = s.insert_sweep("{}", grid_points(4));
   const auto first = s.claim_points(sweep, "w1", 2);
@@ -183,7 +183,7 @@ TEST_P(StoreLeases, AnExpiredPointClaimCannotFinishOrReleaseTheNextAttempt) {
   }
 }
 
-TEST_P(StoreLeases, AnExpiredStudyClaimCannotFinishOrReleaseTheNextAttempt) {
+TEST_P(StoreFencing, AnExpiredStudyClaimCannotFinishOrReleaseTheNextAttempt) {
   Store& s = store(short_lease());
   const auto id = s.insert_study("{}", 10);
   const auto first = s.claim_study("w1");
@@ -207,7 +207,7 @@ TEST_P(StoreLeases, AnExpiredStudyClaimCannotFinishOrReleaseTheNextAttempt) {
 
 // Each expiry counts an attempt; at max_attempts the unit fails with a
 // reason naming the attempts and the last holder, and its sweep ends.
-TEST_P(StoreLeases, PastMaxAttemptsAUnitFailsWithTheReason) {
+TEST_P(StoreFencing, PastMaxAttemptsAUnitFailsWithTheReason) {
   constexpr int kMaxAttempts = 3;
   Store& s = store(short_lease());
   const auto job = s.insert_job("{}");
@@ -251,7 +251,7 @@ TEST_P(StoreLeases, PastMaxAttemptsAUnitFailsWithTheReason) {
 
 // A unit whose cancel was requested and whose lease then passed ends
 // cancelled, not queued for another attempt.
-TEST_P(StoreLeases, AnExpiredUnitWhoseCancelWasRequestedEndsCancelled) {
+TEST_P(StoreFencing, AnExpiredUnitWhoseCancelWasRequestedEndsCancelled) {
   Store& s = store(short_lease());
   const auto job = s.insert_job("{}");
   const auto sweep = s.insert_sweep("{}", grid_points(3));
@@ -270,7 +270,7 @@ TEST_P(StoreLeases, AnExpiredUnitWhoseCancelWasRequestedEndsCancelled) {
 
 // renew_leases keeps units alive over many lease lengths; once a unit is
 // taken back it reports held=false, and it reports a cancel request.
-TEST_P(StoreLeases, RenewingKeepsUnitsPastManyLeaseLengths) {
+TEST_P(StoreFencing, RenewingKeepsUnitsPastManyLeaseLengths) {
   constexpr TimeMs kLease = 100;
   Store& s = store(short_lease(kLease));
   ProcessInfo process;
@@ -333,7 +333,7 @@ TEST_P(StoreLeases, RenewingKeepsUnitsPastManyLeaseLengths) {
 }
 
 // Four processes expiring at once: each row moves exactly once.
-TEST_P(StoreLeases, ConcurrentExpiriesMoveEachRowOnce) {
+TEST_P(StoreFencing, ConcurrentExpiriesMoveEachRowOnce) {
   constexpr int kJobs = 30, kPoints = 200, kStudies = 5, kThreads = 4;
   Store& s = store(short_lease());
   for (int i = 0; i < kJobs; ++i) s.insert_job("{}");
@@ -377,7 +377,7 @@ TEST_P(StoreLeases, ConcurrentExpiriesMoveEachRowOnce) {
   EXPECT_EQ(s.running_units(), 0u);
 }
 
-FLOATARM_STORE_BACKENDS(StoreLeases);
+FLOATARM_STORE_BACKENDS(StoreFencing);
 
 }  // namespace
 }  // namespace floatarm::server::store

@@ -91,6 +91,10 @@ class StoreContract : public ::testing::TestWithParam<Backend> {
     exec_sql(location_, sql);
   }
 
+  std::int64_t count_rows(const std::string& table) {
+    return query_int("SELECT COUNT(*) FROM " + table);
+  }
+
   std::uint64_t count_points(std::int64_t sweep_id, State state) {
     return static_cast<std::uint64_t>(
         query_int("SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " + std::to_string(sweep_id) +
