@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -25,13 +25,10 @@ IdempotencyKey key(const std::string& name, const std::string& kind, const std::
   return IdempotencyKey{name, kind, hash, ttl_ms};
 }
 
-std::int64_t count(SqliteStore& store, const std::string& table) {
-  return testing::query_int(store.path(), "SELECT COUNT(*) FROM " + table);
-}
+class StoreIdempotencyKeys : public testing::StoreContract {};
 
-TEST(StoreIdempotencyKeys, AJobIsStoredWithItsKeyAndASecondUseReturnsIt) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, AJobIsStoredWithItsKeyAndASecondUseReturnsIt) {
+  Store& store = this->store();
   EXPECT_FALSE(store.key_use("k-1", kDay));
   const Admission first = store.admit_job("{\"a\":1}", kNoLimit, key("k-1", "jobs"));
   ASSERT_TRUE(first.id);
@@ -50,16 +47,15 @@ TEST(StoreIdempotencyKeys, AJobIsStoredWithItsKeyAndASecondUseReturnsIt) {
   ASSERT_TRUE(second.key_used);
   EXPECT_EQ(second.key_used->id, *first.id);
   EXPECT_EQ(second.key_used->request_hash, "h1");
-  EXPECT_EQ(count(store, "jobs"), 1);
-  EXPECT_EQ(count(store, "idempotency_keys"), 1);
+  EXPECT_EQ(count_rows("jobs"), 1);
+  EXPECT_EQ(count_rows("idempotency_keys"), 1);
   // Without a key nothing changes.
   EXPECT_TRUE(store.admit_job("{\"a\":1}", kNoLimit).id);
-  EXPECT_EQ(count(store, "idempotency_keys"), 1);
+  EXPECT_EQ(count_rows("idempotency_keys"), 1);
 }
 
-TEST(StoreIdempotencyKeys, OneKeyServesOneUnitWhateverItsKind) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, OneKeyServesOneUnitWhateverItsKind) {
+  Store& store = this->store();
   const Admission sweep =
       store.admit_sweep("{}", testing::grid_points(4), kNoLimit, key("shared", "sweeps"));
   ASSERT_TRUE(sweep.id);
@@ -74,11 +70,11 @@ TEST(StoreIdempotencyKeys, OneKeyServesOneUnitWhateverItsKind) {
       store.admit_sweep("{}", testing::grid_points(4), kNoLimit, key("shared", "sweeps"));
   ASSERT_TRUE(again.key_used);
   EXPECT_FALSE(again.id);
-  EXPECT_EQ(count(store, "jobs"), 0);
-  EXPECT_EQ(count(store, "studies"), 0);
-  EXPECT_EQ(count(store, "sweeps"), 1);
-  EXPECT_EQ(count(store, "sweep_points"), 4);
-  EXPECT_TRUE(testing::counters_match_rows(store, *sweep.id));
+  EXPECT_EQ(count_rows("jobs"), 0);
+  EXPECT_EQ(count_rows("studies"), 0);
+  EXPECT_EQ(count_rows("sweeps"), 1);
+  EXPECT_EQ(count_rows("sweep_points"), 4);
+  EXPECT_TRUE(counters_match_rows(store, *sweep.id));
 
   const Admission own = store.admit_study("{}", 5, kNoLimit, key("study-key", "studies"));
   ASSERT_TRUE(own.id);
@@ -87,9 +83,8 @@ TEST(StoreIdempotencyKeys, OneKeyServesOneUnitWhateverItsKind) {
 
 // A key is written in the transaction of its unit: a refused submission
 // stores neither, and a unit without its key cannot exist.
-TEST(StoreIdempotencyKeys, ARefusedSubmissionStoresNoKey) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, ARefusedSubmissionStoresNoKey) {
+  Store& store = this->store();
   ASSERT_TRUE(store.admit_job("{}", 1).id);
   const Admission job = store.admit_job("{}", 1, key("job", "jobs"));
   EXPECT_FALSE(job.id);
@@ -100,17 +95,16 @@ TEST(StoreIdempotencyKeys, ARefusedSubmissionStoresNoKey) {
   EXPECT_FALSE(sweep.id);
   EXPECT_FALSE(sweep.key_used);
   EXPECT_FALSE(store.admit_study("{}", 5, 1, key("study", "studies")).id);
-  EXPECT_EQ(count(store, "idempotency_keys"), 0);
-  EXPECT_EQ(count(store, "sweeps"), 0);
-  EXPECT_EQ(count(store, "studies"), 0);
+  EXPECT_EQ(count_rows("idempotency_keys"), 0);
+  EXPECT_EQ(count_rows("sweeps"), 0);
+  EXPECT_EQ(count_rows("studies"), 0);
   EXPECT_FALSE(store.key_use("job", kDay));
 }
 
 // Sweeps and studies count the queue in their own transaction now, as jobs:
 // a sweep is admitted only when all its points fit.
-TEST(StoreIdempotencyKeys, ASweepIsAdmittedOnlyWhenAllItsPointsFit) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, ASweepIsAdmittedOnlyWhenAllItsPointsFit) {
+  Store& store = this->store();
   ASSERT_TRUE(store.admit_sweep("{}", testing::grid_points(3), 5).id);
   const Admission over = store.admit_sweep("{}", testing::grid_points(3), 5);
   EXPECT_FALSE(over.id);
@@ -121,9 +115,8 @@ TEST(StoreIdempotencyKeys, ASweepIsAdmittedOnlyWhenAllItsPointsFit) {
 }
 
 // A repeat takes no room in the queue: it is answered before the queue is counted.
-TEST(StoreIdempotencyKeys, ARepeatIsAnsweredWhenTheQueueIsFull) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, ARepeatIsAnsweredWhenTheQueueIsFull) {
+  Store& store = this->store();
   const Admission job = store.admit_job("{}", 2, key("job", "jobs"));
   const Admission sweep =
       store.admit_sweep("{}", testing::grid_points(1), 2, key("sweep", "sweeps"));
@@ -138,9 +131,8 @@ TEST(StoreIdempotencyKeys, ARepeatIsAnsweredWhenTheQueueIsFull) {
   EXPECT_EQ(store.queued_units(), 2u);
 }
 
-TEST(StoreIdempotencyKeys, ConcurrentSubmissionsUnderOneKeyInsertExactlyOneUnit) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, ConcurrentSubmissionsUnderOneKeyInsertExactlyOneUnit) {
+  Store& store = this->store();
   constexpr int kClients = 32;
   for (const char* kind_name : {"jobs", "sweeps", "studies"}) {
     const std::string kind = kind_name;
@@ -163,16 +155,15 @@ TEST(StoreIdempotencyKeys, ConcurrentSubmissionsUnderOneKeyInsertExactlyOneUnit)
     EXPECT_EQ(inserted.load(), 1) << kind;
     EXPECT_EQ(std::set<std::int64_t>(ids.begin(), ids.end()).size(), 1u) << kind;
   }
-  EXPECT_EQ(count(store, "jobs"), 1);
-  EXPECT_EQ(count(store, "sweeps"), 1);
-  EXPECT_EQ(count(store, "sweep_points"), 2);
-  EXPECT_EQ(count(store, "studies"), 1);
-  EXPECT_EQ(count(store, "idempotency_keys"), 3);
+  EXPECT_EQ(count_rows("jobs"), 1);
+  EXPECT_EQ(count_rows("sweeps"), 1);
+  EXPECT_EQ(count_rows("sweep_points"), 2);
+  EXPECT_EQ(count_rows("studies"), 1);
+  EXPECT_EQ(count_rows("idempotency_keys"), 3);
 }
 
-TEST(StoreIdempotencyKeys, AKeyOlderThanItsTimeToLiveIsForgottenAndPurged) {
-  TempFolder folder;
-  SqliteStore store(folder.file("keys.db"));
+TEST_P(StoreIdempotencyKeys, AKeyOlderThanItsTimeToLiveIsForgottenAndPurged) {
+  Store& store = this->store();
   const Admission first = store.admit_job("{}", kNoLimit, key("old", "jobs"));
   ASSERT_TRUE(store.admit_job("{}", kNoLimit, key("other", "jobs")).id);
   ASSERT_TRUE(first.id);
@@ -184,8 +175,10 @@ TEST(StoreIdempotencyKeys, AKeyOlderThanItsTimeToLiveIsForgottenAndPurged) {
   ASSERT_TRUE(second.id);
   EXPECT_NE(*second.id, *first.id);
   EXPECT_EQ(store.key_use("old", kDay)->id, *second.id);
-  EXPECT_EQ(count(store, "idempotency_keys"), 1) << "\"other\" was purged too";
+  EXPECT_EQ(count_rows("idempotency_keys"), 1) << "\"other\" was purged too";
 }
+
+FLOATARM_STORE_BACKENDS(StoreIdempotencyKeys);
 
 }  // namespace
 }  // namespace floatarm::server::store

@@ -1,7 +1,7 @@
 // Jobs: lifecycle, FIFO claims, idempotent finishing, cancellation, lists.
 #include <gtest/gtest.h>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -17,9 +17,10 @@ JobOutcome succeeded_job() {
   return outcome;
 }
 
-TEST(StoreJobs, LifecycleFromQueuedToSucceeded) {
-  TempFolder folder;
-  SqliteStore store(folder.file("jobs.db"));
+class StoreJobs : public testing::StoreContract {};
+
+TEST_P(StoreJobs, LifecycleFromQueuedToSucceeded) {
+  Store& store = this->store();
   const auto id = store.insert_job("{\"spec\":1}");
   auto row = store.job(id);
   ASSERT_TRUE(row);
@@ -51,9 +52,8 @@ TEST(StoreJobs, LifecycleFromQueuedToSucceeded) {
   EXPECT_FALSE(store.claim_job("w1"));
 }
 
-TEST(StoreJobs, FailedJobKeepsItsErrorAndField) {
-  TempFolder folder;
-  SqliteStore store(folder.file("jobs.db"));
+TEST_P(StoreJobs, FailedJobKeepsItsErrorAndField) {
+  Store& store = this->store();
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w"));
   JobOutcome outcome;
@@ -68,9 +68,8 @@ TEST(StoreJobs, FailedJobKeepsItsErrorAndField) {
   EXPECT_FALSE(store.job_trajectory(id));
 }
 
-TEST(StoreJobs, ClaimsAreFirstInFirstOut) {
-  TempFolder folder;
-  SqliteStore store(folder.file("jobs.db"));
+TEST_P(StoreJobs, ClaimsAreFirstInFirstOut) {
+  Store& store = this->store();
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 5; ++i) ids.push_back(store.insert_job("{\"n\":" + std::to_string(i) + "}"));
   for (const auto id : ids) {
@@ -81,9 +80,8 @@ TEST(StoreJobs, ClaimsAreFirstInFirstOut) {
   EXPECT_FALSE(store.claim_job("w"));
 }
 
-TEST(StoreJobs, FinishingTwiceOrFromAnotherWorkerChangesNothing) {
-  TempFolder folder;
-  SqliteStore store(folder.file("jobs.db"));
+TEST_P(StoreJobs, FinishingTwiceOrFromAnotherWorkerChangesNothing) {
+  Store& store = this->store();
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
   EXPECT_FALSE(store.finish_job(id, Claim{"w2", 1}, succeeded_job()));
@@ -101,9 +99,8 @@ TEST(StoreJobs, FinishingTwiceOrFromAnotherWorkerChangesNothing) {
   EXPECT_FALSE(store.finish_job(id + 100, Claim{"w1", 1}, succeeded_job()));
 }
 
-TEST(StoreJobs, CancelInEachState) {
-  TempFolder folder;
-  SqliteStore store(folder.file("jobs.db"));
+TEST_P(StoreJobs, CancelInEachState) {
+  Store& store = this->store();
   EXPECT_FALSE(store.cancel_job(42).found);
 
   const auto running = store.insert_job("{}");
@@ -136,9 +133,8 @@ TEST(StoreJobs, CancelInEachState) {
   EXPECT_EQ(result.state, State::Cancelled);
 }
 
-TEST(StoreJobs, ListsAreNewestFirstWithTotals) {
-  TempFolder folder;
-  SqliteStore store(folder.file("jobs.db"));
+TEST_P(StoreJobs, ListsAreNewestFirstWithTotals) {
+  Store& store = this->store();
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 7; ++i) ids.push_back(store.insert_job("{}"));
   ASSERT_TRUE(store.claim_job("w"));  // ids[0] runs
@@ -161,6 +157,8 @@ TEST(StoreJobs, ListsAreNewestFirstWithTotals) {
   page = store.jobs(State::Succeeded, Page{100, 0});
   EXPECT_EQ(page.total, 1u);
 }
+
+FLOATARM_STORE_BACKENDS(StoreJobs);
 
 }  // namespace
 }  // namespace floatarm::server::store

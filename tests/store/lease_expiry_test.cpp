@@ -6,7 +6,7 @@
 #include <chrono>
 #include <thread>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -21,24 +21,25 @@ constexpr int kMaxAttempts = 3;
 const StoreOptions kShortLease{1};
 void wait_past_lease() { std::this_thread::sleep_for(std::chrono::milliseconds(5)); }
 
-TEST(StoreLeases, ALiveLeaseIsNotTakenBack) {
-  TempFolder folder;
-  const std::string path = folder.file("leases.db");
-  SqliteStore holder(path);  // lease 30 s
+class StoreLeases : public testing::StoreContract {};
+
+TEST_P(StoreLeases, ALiveLeaseIsNotTakenBack) {
+  const auto holder_owner = open();
+  Store& holder = *holder_owner;  // lease 30 s
   const auto job = holder.insert_job("{}");
   ASSERT_TRUE(holder.claim_job("w"));
-  SqliteStore other(path, kShortLease);  // another process on the same file
+  const auto other_owner = open(kShortLease);
+  Store& other = *other_owner;  // another process on the same file
   const auto report = other.expire_leases(kMaxAttempts);
   EXPECT_EQ(report.jobs_requeued + report.jobs_abandoned, 0u);
   EXPECT_EQ(other.job(job)->state, State::Running);
 }
 
-TEST(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
-  TempFolder folder;
-  const std::string path = folder.file("recovery.db");
+TEST_P(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
   std::int64_t job = 0, sweep = 0, study = 0;
   {
-    SqliteStore store(path);
+    const auto store_owner = open();
+    Store& store = *store_owner;
     job = store.insert_job("{}");
     sweep = store.insert_sweep("{}", grid_points(5));
     study = store.insert_study("{}", 10);
@@ -47,7 +48,8 @@ TEST(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
     SCOPED_TRACE(::testing::Message() << "attempt " << attempt);
     {
       // Claim, then "crash": the Store goes away without finishing anything.
-      SqliteStore store(path, kShortLease);
+      const auto store_owner = open(kShortLease);
+      Store& store = *store_owner;
       ASSERT_TRUE(store.claim_job("w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
@@ -59,7 +61,8 @@ TEST(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
       store.append_evaluation(study, evaluation, 1.0, "{}");
     }
     wait_past_lease();
-    SqliteStore store(path);
+    const auto store_owner = open();
+    Store& store = *store_owner;
     const auto report = store.expire_leases(kMaxAttempts);
     const bool abandoned = attempt == kMaxAttempts;
     EXPECT_EQ(report.jobs_requeued, abandoned ? 0u : 1u);
@@ -93,23 +96,24 @@ TEST(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
       EXPECT_EQ(study_row->state, State::Queued);
     }
   }
-  SqliteStore store(path);
+  const auto store_owner = open();
+  Store& store = *store_owner;
   const auto quiet = store.expire_leases(kMaxAttempts);
   EXPECT_EQ(quiet.jobs_requeued + quiet.points_requeued + quiet.studies_requeued, 0u);
 }
 
-TEST(StoreLeases, ASweepWhoseLastPointsFailEnds) {
-  TempFolder folder;
-  const std::string path = folder.file("recovery.db");
+TEST_P(StoreLeases, ASweepWhoseLastPointsFailEnds) {
   std::int64_t sweep = 0;
   {
-    SqliteStore store(path, kShortLease);
+    const auto store_owner = open(kShortLease);
+    Store& store = *store_owner;
     sweep = store.insert_sweep("{}", grid_points(2));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
   }
   wait_past_lease();
-  SqliteStore store(path);
+  const auto store_owner = open();
+  Store& store = *store_owner;
   const auto report = store.expire_leases(1);
   EXPECT_EQ(report.points_abandoned, 2u);
   const auto row = store.sweep(sweep);
@@ -120,24 +124,26 @@ TEST(StoreLeases, ASweepWhoseLastPointsFailEnds) {
   EXPECT_EQ(store.running_units(), 0u);
 }
 
-TEST(StoreLeases, ACancelledSweepInterruptedEndsCancelled) {
-  TempFolder folder;
-  const std::string path = folder.file("recovery.db");
+TEST_P(StoreLeases, ACancelledSweepInterruptedEndsCancelled) {
   std::int64_t sweep = 0;
   {
-    SqliteStore store(path, kShortLease);
+    const auto store_owner = open(kShortLease);
+    Store& store = *store_owner;
     sweep = store.insert_sweep("{}", grid_points(4));
     ASSERT_TRUE(store.claim_point(sweep, "w"));
     ASSERT_EQ(store.cancel_sweep(sweep).state, State::Running);
   }
   wait_past_lease();
-  SqliteStore store(path);
+  const auto store_owner = open();
+  Store& store = *store_owner;
   store.expire_leases(kMaxAttempts);
   const auto row = store.sweep(sweep);
   EXPECT_EQ(row->state, State::Cancelled);
   EXPECT_EQ(row->counts.cancelled, 4u);
   EXPECT_TRUE(counters_match_rows(store, sweep));
 }
+
+FLOATARM_STORE_BACKENDS(StoreLeases);
 
 }  // namespace
 }  // namespace floatarm::server::store

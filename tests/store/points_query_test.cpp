@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -23,12 +23,14 @@ bool matches(const PointRow& row, const NewPoint& point, const PointFilter& filt
   return true;
 }
 
-class StorePointQueries : public ::testing::Test {
+class StorePointQueries : public testing::StoreContract {
  protected:
   static constexpr std::uint64_t kPoints = 360;
 
   void SetUp() override {
-    store_ = std::make_unique<SqliteStore>(folder_.file("points.db"));
+    testing::StoreContract::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
+    store_ = &store();
     points_ = grid_points(kPoints);
     sweep_ = store_->insert_sweep("{}", points_);
     // A mix of states: every 3rd point succeeded, every 7th failed, a few running.
@@ -62,14 +64,15 @@ class StorePointQueries : public ::testing::Test {
     EXPECT_EQ(got, expected);
   }
 
-  TempFolder folder_;
-  std::unique_ptr<SqliteStore> store_;
+  Store* store_ = nullptr;
   std::vector<NewPoint> points_;
   std::vector<PointRow> all_;
   std::int64_t sweep_ = 0;
 };
 
-TEST_F(StorePointQueries, EveryFilterCombinationMatchesBruteForce) {
+class StorePointQueriesOneMassRatio : public testing::StoreContract {};
+
+TEST_P(StorePointQueries, EveryFilterCombinationMatchesBruteForce) {
   const std::optional<State> states[] = {std::nullopt, State::Succeeded, State::Failed,
                                          State::Queued, State::Running};
   const std::optional<double> mass_ratios[] = {std::nullopt, 1.5, 3.0, 7.0};
@@ -94,7 +97,7 @@ TEST_F(StorePointQueries, EveryFilterCombinationMatchesBruteForce) {
   EXPECT_EQ(combinations, 5 * 4 * 3 * 2 * 3);
 }
 
-TEST_F(StorePointQueries, PagesPastTheEndAreEmptyWithTheTotal) {
+TEST_P(StorePointQueries, PagesPastTheEndAreEmptyWithTheTotal) {
   const auto page = store_->points(sweep_, PointFilter{}, Page{50, 1000});
   EXPECT_TRUE(page.items.empty());
   EXPECT_EQ(page.total, kPoints);
@@ -103,7 +106,7 @@ TEST_F(StorePointQueries, PagesPastTheEndAreEmptyWithTheTotal) {
   EXPECT_EQ(unknown.total, 0u);
 }
 
-TEST_F(StorePointQueries, RowsCarryTheirPointAndTarget) {
+TEST_P(StorePointQueries, RowsCarryTheirPointAndTarget) {
   const auto page = store_->points(sweep_, PointFilter{}, Page{kPoints, 0});
   for (std::size_t i = 0; i < points_.size(); ++i) {
     EXPECT_EQ(page.items[i].index, points_[i].index);
@@ -114,9 +117,8 @@ TEST_F(StorePointQueries, RowsCarryTheirPointAndTarget) {
   }
 }
 
-TEST(StorePointQueriesOneMassRatio, AFilterMatchingEveryPointGivesTheStateAlone) {
-  TempFolder folder;
-  SqliteStore store(folder.file("one-ratio.db"));
+TEST_P(StorePointQueriesOneMassRatio, AFilterMatchingEveryPointGivesTheStateAlone) {
+  Store& store = this->store();
   auto points = grid_points(50);
   for (auto& point : points) point.mass_ratio = 3.0;
   const auto sweep = store.insert_sweep("{}", points);
@@ -143,6 +145,9 @@ TEST(StorePointQueriesOneMassRatio, AFilterMatchingEveryPointGivesTheStateAlone)
   EXPECT_EQ(none.total, 0u);
   EXPECT_TRUE(none.items.empty());
 }
+
+FLOATARM_STORE_BACKENDS(StorePointQueries);
+FLOATARM_STORE_BACKENDS(StorePointQueriesOneMassRatio);
 
 }  // namespace
 }  // namespace floatarm::server::store

@@ -21,19 +21,32 @@
 #include <vector>
 
 #include "floatarm/server/store/store.hpp"
+#include "postgres_server.hpp"
 
 #ifdef FLOATARM_WITH_POSTGRESQL
 
 namespace floatarm::server::store {
 namespace {
 
+// A database of this test process's own on the harness's shared server
+// (tests/support/postgres_server.hpp: the one FLOATARM_TEST_POSTGRES names, as
+// scripts/with-postgres.sh sets it, or a private one), so these tests never
+// share a queue with another process's; "" when there is no server.
 std::string configured_location() {
-  const char* location = std::getenv("FLOATARM_TEST_POSTGRES");
-  return location ? location : "";
+  static const std::string location = [] {
+    floatarm::testing::PostgresServer* server = floatarm::testing::shared_postgres(nullptr);
+    if (server == nullptr) return std::string();
+    static floatarm::testing::TestDatabase database(*server, "smoke");
+    return database.conninfo();
+  }();
+  return location;
 }
 
-#define SKIP_WITHOUT_POSTGRES()                                                  \
-  if (configured_location().empty()) GTEST_SKIP() << "FLOATARM_TEST_POSTGRES is not set"
+// Skipped without a server, or failed when FLOATARM_REQUIRE_POSTGRES=1.
+#define SKIP_WITHOUT_POSTGRES()                                  \
+  floatarm::testing::PostgresServer* smoke_server_ = nullptr;    \
+  FLOATARM_POSTGRES_OR_SKIP(smoke_server_);                      \
+  (void)smoke_server_
 
 std::unique_ptr<Store> open(TimeMs lease_ms = 30000) {
   StoreOptions options;

@@ -3,7 +3,7 @@
 // cancelled when its cancel was requested; only its worker can release it.
 #include <gtest/gtest.h>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -12,9 +12,10 @@ using testing::counters_match_rows;
 using testing::grid_points;
 using testing::TempFolder;
 
-TEST(StoreRelease, AReleasedJobIsQueuedAgainWithItsAttemptGivenBack) {
-  TempFolder folder;
-  SqliteStore store(folder.file("release.db"));
+class StoreRelease : public testing::StoreContract {};
+
+TEST_P(StoreRelease, AReleasedJobIsQueuedAgainWithItsAttemptGivenBack) {
+  Store& store = this->store();
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
   EXPECT_FALSE(store.release_job(id, Claim{"w2", 1}));  // not its worker: nothing changes
@@ -32,9 +33,8 @@ TEST(StoreRelease, AReleasedJobIsQueuedAgainWithItsAttemptGivenBack) {
   EXPECT_EQ(again->attempts, 1);
 }
 
-TEST(StoreRelease, AReleasedJobWhoseCancelWasRequestedEndsCancelled) {
-  TempFolder folder;
-  SqliteStore store(folder.file("release.db"));
+TEST_P(StoreRelease, AReleasedJobWhoseCancelWasRequestedEndsCancelled) {
+  Store& store = this->store();
   const auto id = store.insert_job("{}");
   ASSERT_TRUE(store.claim_job("w1"));
   EXPECT_EQ(store.cancel_job(id).state, State::Running);  // requested
@@ -45,9 +45,8 @@ TEST(StoreRelease, AReleasedJobWhoseCancelWasRequestedEndsCancelled) {
   EXPECT_EQ(store.queued_units(), 0u);
 }
 
-TEST(StoreRelease, AReleasedPointIsQueuedAgainAndACancelledSweepsPointEndsIt) {
-  TempFolder folder;
-  SqliteStore store(folder.file("release.db"));
+TEST_P(StoreRelease, AReleasedPointIsQueuedAgainAndACancelledSweepsPointEndsIt) {
+  Store& store = this->store();
   const auto id = store.insert_sweep("{}", grid_points(3));
   const auto first = store.claim_point(id, "w1");
   const auto second = store.claim_point(id, "w2");
@@ -73,6 +72,8 @@ TEST(StoreRelease, AReleasedPointIsQueuedAgainAndACancelledSweepsPointEndsIt) {
   EXPECT_EQ(sweep->counts.running, 0u);
   EXPECT_TRUE(counters_match_rows(store, id));
 }
+
+FLOATARM_STORE_BACKENDS(StoreRelease);
 
 }  // namespace
 }  // namespace floatarm::server::store

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -26,22 +26,23 @@ EvaluationRow evaluation(std::uint64_t index, double objective) {
   return row;
 }
 
-class StoreStudies : public ::testing::Test {
+class StoreStudies : public testing::StoreContract {
  protected:
   void SetUp() override {
-    store_ = std::make_unique<SqliteStore>(folder_.file("studies.db"));
+    testing::StoreContract::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
+    store_ = &store();
     study_ = store_->insert_study("{\"maxeval\":20}", 20);
   }
   void append(std::uint64_t index, double objective) {
     store_->append_evaluation(study_, evaluation(index, objective), objective,
                               "{\"index\":" + std::to_string(index) + "}");
   }
-  TempFolder folder_;
-  std::unique_ptr<SqliteStore> store_;
+  Store* store_ = nullptr;
   std::int64_t study_ = 0;
 };
 
-TEST_F(StoreStudies, AppendedEvaluationsReadBackInOrderWithCounterAndBest) {
+TEST_P(StoreStudies, AppendedEvaluationsReadBackInOrderWithCounterAndBest) {
   const auto claimed = store_->claim_study("w");
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->id, study_);
@@ -70,7 +71,7 @@ TEST_F(StoreStudies, AppendedEvaluationsReadBackInOrderWithCounterAndBest) {
   EXPECT_EQ(study->best_json, "{\"index\":2}");
 }
 
-TEST_F(StoreStudies, ReappendingTheSameEvaluationIsANoOp) {
+TEST_P(StoreStudies, ReappendingTheSameEvaluationIsANoOp) {
   append(0, 3.0);
   append(1, 2.0);
   EXPECT_NO_THROW(append(1, 2.0));
@@ -84,7 +85,7 @@ TEST_F(StoreStudies, ReappendingTheSameEvaluationIsANoOp) {
   EXPECT_EQ(store_->evaluations(study_).size(), 3u);
 }
 
-TEST_F(StoreStudies, OutOfOrderOrConflictingAppendsAreRefused) {
+TEST_P(StoreStudies, OutOfOrderOrConflictingAppendsAreRefused) {
   EXPECT_THROW(append(1, 1.0), std::logic_error);
   append(0, 3.0);
   EXPECT_THROW(append(2, 1.0), std::logic_error);
@@ -94,7 +95,7 @@ TEST_F(StoreStudies, OutOfOrderOrConflictingAppendsAreRefused) {
                std::logic_error);
 }
 
-TEST_F(StoreStudies, DiscardFromAnIndexFixesTheCounter) {
+TEST_P(StoreStudies, DiscardFromAnIndexFixesTheCounter) {
   for (std::uint64_t i = 0; i < 5; ++i) append(i, 10.0 - static_cast<double>(i));
   store_->discard_evaluations_from(study_, 3);
   EXPECT_EQ(store_->study(study_)->evaluations, 3u);
@@ -104,7 +105,7 @@ TEST_F(StoreStudies, DiscardFromAnIndexFixesTheCounter) {
   EXPECT_EQ(store_->study(study_)->evaluations, 4u);
 }
 
-TEST_F(StoreStudies, EvaluationsAfterPagesByIndex) {
+TEST_P(StoreStudies, EvaluationsAfterPagesByIndex) {
   for (std::uint64_t i = 0; i < 6; ++i) append(i, 1.0);
   auto rows = store_->evaluations_after(study_, -1, 2);
   ASSERT_EQ(rows.size(), 2u);
@@ -116,7 +117,7 @@ TEST_F(StoreStudies, EvaluationsAfterPagesByIndex) {
   EXPECT_TRUE(store_->evaluations_after(study_, 5, 100).empty());
 }
 
-TEST_F(StoreStudies, FinishIsIdempotentAndOnlyForTheWorker) {
+TEST_P(StoreStudies, FinishIsIdempotentAndOnlyForTheWorker) {
   ASSERT_TRUE(store_->claim_study("w1"));
   StudyOutcome outcome;
   outcome.result_json = "{\"fitted\":[1]}";
@@ -132,7 +133,7 @@ TEST_F(StoreStudies, FinishIsIdempotentAndOnlyForTheWorker) {
   EXPECT_EQ(study->error, "");
 }
 
-TEST_F(StoreStudies, CancelInEachState) {
+TEST_P(StoreStudies, CancelInEachState) {
   EXPECT_FALSE(store_->cancel_study(study_ + 5).found);
   const auto second = store_->insert_study("{}", 5);
   ASSERT_EQ(store_->claim_study("w")->id, study_);
@@ -153,7 +154,7 @@ TEST_F(StoreStudies, CancelInEachState) {
   EXPECT_EQ(result.state, State::Cancelled);
 }
 
-TEST_F(StoreStudies, ReleaseGivesTheAttemptBack) {
+TEST_P(StoreStudies, ReleaseGivesTheAttemptBack) {
   ASSERT_TRUE(store_->claim_study("w"));
   append(0, 1.0);
   EXPECT_FALSE(store_->release_study(study_, Claim{"other", 1}));
@@ -165,7 +166,7 @@ TEST_F(StoreStudies, ReleaseGivesTheAttemptBack) {
   ASSERT_EQ(store_->claim_study("w2")->attempts, 1);
 }
 
-TEST_F(StoreStudies, ListsAreNewestFirst) {
+TEST_P(StoreStudies, ListsAreNewestFirst) {
   const auto second = store_->insert_study("{}", 5);
   auto page = store_->studies(std::nullopt, Page{1, 0});
   EXPECT_EQ(page.total, 2u);
@@ -178,6 +179,8 @@ TEST_F(StoreStudies, ListsAreNewestFirst) {
   EXPECT_EQ(store_->queued_units(), 1u);
   EXPECT_EQ(store_->running_units(), 1u);
 }
+
+FLOATARM_STORE_BACKENDS(StoreStudies);
 
 }  // namespace
 }  // namespace floatarm::server::store

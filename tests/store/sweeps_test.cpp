@@ -7,7 +7,7 @@
 #include <set>
 #include <thread>
 
-#include "store_test_support.hpp"
+#include "store_contract.hpp"
 
 namespace floatarm::server::store {
 namespace {
@@ -18,9 +18,10 @@ using testing::grid_points;
 using testing::succeeded_outcome;
 using testing::TempFolder;
 
-TEST(StoreSweeps, InsertKeepsEveryPointQueued) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+class StoreSweeps : public testing::StoreContract {};
+
+TEST_P(StoreSweeps, InsertKeepsEveryPointQueued) {
+  Store& store = this->store();
   const auto id = store.insert_sweep("{\"axes\":{}}", grid_points(30));
   const auto sweep = store.sweep(id);
   ASSERT_TRUE(sweep);
@@ -34,9 +35,8 @@ TEST(StoreSweeps, InsertKeepsEveryPointQueued) {
   EXPECT_EQ(store.sweeps_with_queued_points(), std::vector<std::int64_t>{id});
 }
 
-TEST(StoreSweeps, ClaimTakesTheLowestIndexAndStartsTheSweep) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, ClaimTakesTheLowestIndexAndStartsTheSweep) {
+  Store& store = this->store();
   const auto points = grid_points(4);
   const auto id = store.insert_sweep("{}", points);
   const auto first = store.claim_point(id, "w1");
@@ -56,9 +56,8 @@ TEST(StoreSweeps, ClaimTakesTheLowestIndexAndStartsTheSweep) {
   EXPECT_FALSE(store.claim_point(id + 1, "w1"));
 }
 
-TEST(StoreSweeps, EightThreadsClaimEveryPointExactlyOnce) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, EightThreadsClaimEveryPointExactlyOnce) {
+  Store& store = this->store();
   constexpr std::uint64_t kPoints = 400;
   const auto id = store.insert_sweep("{}", grid_points(kPoints));
   std::mutex mutex;
@@ -93,14 +92,13 @@ TEST(StoreSweeps, EightThreadsClaimEveryPointExactlyOnce) {
   EXPECT_GT(sweep->finished_ms, 0);
   EXPECT_TRUE(counters_match_rows(store, id));
   EXPECT_EQ(
-      testing::query_int(store.path(), "SELECT MAX(attempts) FROM sweep_points WHERE sweep_id = " +
+      query_int("SELECT MAX(attempts) FROM sweep_points WHERE sweep_id = " +
                                            std::to_string(id)),
       1);
 }
 
-TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
+  Store& store = this->store();
   const auto id = store.insert_sweep("{}", grid_points(6));
   for (int i = 0; i < 6; ++i) ASSERT_TRUE(store.claim_point(id, "w"));
   std::vector<PointOutcome> batch = {
@@ -145,9 +143,8 @@ TEST(StoreSweeps, BatchesOfMixedOutcomesRoundTripNonFiniteNumbers) {
   EXPECT_EQ(finished[5].index, 5u);
 }
 
-TEST(StoreSweeps, FinishingAgainOrFromAnotherWorkerChangesNothing) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, FinishingAgainOrFromAnotherWorkerChangesNothing) {
+  Store& store = this->store();
   const auto id = store.insert_sweep("{}", grid_points(3));
   ASSERT_TRUE(store.claim_point(id, "w1"));
   ASSERT_TRUE(store.claim_point(id, "w2"));
@@ -163,9 +160,8 @@ TEST(StoreSweeps, FinishingAgainOrFromAnotherWorkerChangesNothing) {
   EXPECT_TRUE(counters_match_rows(store, id));
 }
 
-TEST(StoreSweeps, CancelAQueuedSweepEndsItAtOnce) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, CancelAQueuedSweepEndsItAtOnce) {
+  Store& store = this->store();
   EXPECT_FALSE(store.cancel_sweep(9).found);
   const auto id = store.insert_sweep("{}", grid_points(10));
   const auto result = store.cancel_sweep(id);
@@ -186,9 +182,8 @@ TEST(StoreSweeps, CancelAQueuedSweepEndsItAtOnce) {
   EXPECT_EQ(again.state, State::Cancelled);
 }
 
-TEST(StoreSweeps, CancelARunningSweepWaitsForItsRunningPoints) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, CancelARunningSweepWaitsForItsRunningPoints) {
+  Store& store = this->store();
   const auto id = store.insert_sweep("{}", grid_points(10));
   ASSERT_TRUE(store.claim_point(id, "w"));
   ASSERT_TRUE(store.claim_point(id, "w"));
@@ -212,9 +207,8 @@ TEST(StoreSweeps, CancelARunningSweepWaitsForItsRunningPoints) {
   EXPECT_TRUE(counters_match_rows(store, id));
 }
 
-TEST(StoreSweeps, CancelAFinishedSweepIsAConflict) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, CancelAFinishedSweepIsAConflict) {
+  Store& store = this->store();
   const auto id = store.insert_sweep("{}", grid_points(1));
   ASSERT_TRUE(store.claim_point(id, "w"));
   ASSERT_EQ(store.finish_points(id, "w", {succeeded_outcome(0, 0.1)}), 1u);
@@ -226,9 +220,8 @@ TEST(StoreSweeps, CancelAFinishedSweepIsAConflict) {
   EXPECT_FALSE(store.sweep(id)->cancel_requested);
 }
 
-TEST(StoreSweeps, ListsAreNewestFirst) {
-  TempFolder folder;
-  SqliteStore store(folder.file("sweeps.db"));
+TEST_P(StoreSweeps, ListsAreNewestFirst) {
+  Store& store = this->store();
   const auto a = store.insert_sweep("{}", grid_points(2));
   const auto b = store.insert_sweep("{}", grid_points(3));
   const auto c = store.insert_sweep("{}", grid_points(1));
@@ -243,6 +236,8 @@ TEST(StoreSweeps, ListsAreNewestFirst) {
   EXPECT_EQ(page.items[1].id, a);
   EXPECT_EQ(store.sweeps_with_queued_points(), (std::vector<std::int64_t>{a, c}));
 }
+
+FLOATARM_STORE_BACKENDS(StoreSweeps);
 
 }  // namespace
 }  // namespace floatarm::server::store
