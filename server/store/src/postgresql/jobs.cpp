@@ -20,7 +20,7 @@ Admission PostgresStore::admit_job(const std::string& spec_json, std::uint64_t q
 std::optional<JobRow> PostgresStore::claim_job(const std::string& worker) {
   return impl_->run([&](pg::Connection& connection) {
     return pg::first_row<JobRow>(
-        pg::claim_oldest(connection, kJobsTable, worker, impl_->options.lease_ms), pg::read_job);
+        pg::claim_oldest(connection, pg::kJobsTable, worker, impl_->options.lease_ms), pg::read_job);
   });
 }
 
@@ -29,7 +29,7 @@ bool PostgresStore::finish_job(std::int64_t id, const Claim& claim, const JobOut
     throw std::logic_error("finish_job: the outcome must be succeeded or failed");
   }
   return impl_->run([&](pg::Connection& connection) {
-    return pg::finish_unit(connection, kJobsTable, id, claim, outcome, &outcome.summary_json,
+    return pg::finish_unit(connection, pg::kJobsTable, id, claim, outcome, &outcome.summary_json,
                            &outcome.trajectory_json) != pg::Finished::NotHeld;
   });
 }
@@ -59,12 +59,12 @@ std::optional<std::string> PostgresStore::job_trajectory(std::int64_t id) {
 
 CancelResult PostgresStore::cancel_job(std::int64_t id) {
   return impl_->run(
-      [&](pg::Connection& connection) { return pg::cancel_unit(connection, kJobsTable, id); });
+      [&](pg::Connection& connection) { return pg::cancel_unit(connection, pg::kJobsTable, id); });
 }
 
 bool PostgresStore::release_job(std::int64_t id, const Claim& claim) {
   return impl_->run([&](pg::Connection& connection) {
-    return pg::release_unit(connection, kJobsTable, id, claim);
+    return pg::release_unit(connection, pg::kJobsTable, id, claim);
   });
 }
 

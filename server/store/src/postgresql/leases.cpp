@@ -82,12 +82,12 @@ std::vector<LeaseStatus> PostgresStore::renew_leases(const std::string& process_
 RecoveryReport PostgresStore::expire_leases(int max_attempts) {
   RecoveryReport report;
   const pg::Moved jobs = impl_->run([&](pg::Connection& connection) {
-    return pg::expire_units(connection, kJobsTable, max_attempts);
+    return pg::expire_units(connection, pg::kJobsTable, max_attempts);
   });
   report.jobs_requeued = jobs.requeued;
   report.jobs_abandoned = jobs.abandoned;
   const pg::Moved studies = impl_->run([&](pg::Connection& connection) {
-    return pg::expire_units(connection, kStudiesTable, max_attempts);
+    return pg::expire_units(connection, pg::kStudiesTable, max_attempts);
   });
   report.studies_requeued = studies.requeued;
   report.studies_abandoned = studies.abandoned;

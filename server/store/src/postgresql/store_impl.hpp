@@ -64,9 +64,12 @@ inline constexpr const char* kWorkChannel = "floatarm_work";
 inline constexpr const char* kNotifyWork = "SELECT pg_notify('floatarm_work', '')";
 
 // The units of the one lifecycle (lifecycle.hpp).
-inline constexpr pg::UnitTable kJobsTable{"jobs", pg::kJobColumns, pg::kJobListColumns, true};
-inline constexpr pg::UnitTable kStudiesTable{"studies", pg::kStudyColumns, pg::kStudyColumns,
-                                             false};
+namespace pg {
+// In namespace pg: the SQLite backend has tables of these names in namespace
+// store, and two inline variables of one name are one variable to the linker.
+inline constexpr UnitTable kJobsTable{"jobs", kJobColumns, kJobListColumns, true};
+inline constexpr UnitTable kStudiesTable{"studies", kStudyColumns, kStudyColumns, false};
+}  // namespace pg
 
 // Page values as PostgreSQL's BIGINT (a limit past INT64_MAX means "all").
 std::int64_t sql_limit(std::uint64_t limit);

@@ -40,7 +40,7 @@ Admission PostgresStore::admit_study(const std::string& spec_json, std::uint64_t
 std::optional<StudyRow> PostgresStore::claim_study(const std::string& worker) {
   return impl_->run([&](pg::Connection& connection) {
     return pg::first_row<StudyRow>(
-        pg::claim_oldest(connection, kStudiesTable, worker, impl_->options.lease_ms),
+        pg::claim_oldest(connection, pg::kStudiesTable, worker, impl_->options.lease_ms),
         pg::read_study);
   });
 }
@@ -129,20 +129,20 @@ bool PostgresStore::finish_study(std::int64_t id, const Claim& claim,
     throw std::logic_error("finish_study: the outcome must be succeeded, failed or cancelled");
   }
   return impl_->run([&](pg::Connection& connection) {
-    return pg::finish_unit(connection, kStudiesTable, id, claim, outcome) !=
+    return pg::finish_unit(connection, pg::kStudiesTable, id, claim, outcome) !=
            pg::Finished::NotHeld;
   });
 }
 
 bool PostgresStore::release_study(std::int64_t id, const Claim& claim) {
   return impl_->run([&](pg::Connection& connection) {
-    return pg::release_unit(connection, kStudiesTable, id, claim);
+    return pg::release_unit(connection, pg::kStudiesTable, id, claim);
   });
 }
 
 bool PostgresStore::study_cancel_requested(std::int64_t id) {
   return impl_->run([&](pg::Connection& connection) {
-    return pg::cancel_requested(connection, kStudiesTable, id);
+    return pg::cancel_requested(connection, pg::kStudiesTable, id);
   });
 }
 
@@ -162,7 +162,7 @@ PageOf<StudyRow> PostgresStore::studies(std::optional<State> state, Page page) {
 
 CancelResult PostgresStore::cancel_study(std::int64_t id) {
   return impl_->run(
-      [&](pg::Connection& connection) { return pg::cancel_unit(connection, kStudiesTable, id); });
+      [&](pg::Connection& connection) { return pg::cancel_unit(connection, pg::kStudiesTable, id); });
 }
 
 }  // namespace floatarm::server::store
