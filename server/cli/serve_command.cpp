@@ -151,6 +151,7 @@ constexpr OptionSpec kOptions[] = {
     {"--max-sweep-points", "N", "points in one sweep before 413 (default 100000)"},
     kLeaseOption,
     kMaxAttemptsOption,
+    kClaimBatchOption,
     kStudyThreadsOption,
     kMaxSimulatedTimeOption,
 };

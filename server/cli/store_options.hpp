@@ -27,6 +27,9 @@ inline constexpr OptionSpec kLeaseOption{
     "renewing is taken back after it (default 30)"};
 inline constexpr OptionSpec kMaxAttemptsOption{
     "--max-attempts", "N", "claims of one unit; a lease passing on the last one fails it (default 3)"};
+inline constexpr OptionSpec kClaimBatchOption{
+    "--claim-batch", "N",
+    "sweep points a worker claims and finishes at once, one round trip each (default 4)"};
 inline constexpr OptionSpec kStudyThreadsOption{
     "--study-threads", "N", "sweep threads inside one study evaluation (default 1)"};
 inline constexpr OptionSpec kMaxSimulatedTimeOption{

@@ -57,6 +57,7 @@ constexpr OptionSpec kOptions[] = {
     {"--threads", "N", "worker threads (default: one per core)"},
     kLeaseOption,
     kMaxAttemptsOption,
+    kClaimBatchOption,
     kStudyThreadsOption,
     kMaxSimulatedTimeOption,
 };

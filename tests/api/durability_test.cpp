@@ -27,6 +27,10 @@ Json durable_sweep() {
   return doc;  // 3 × 9 × 9 = 243 points (162 sanitized)
 }
 
+// What the server's 2 workers hold at most: a claimed batch of points each
+// (--claim-batch, default 4), running one by one.
+constexpr int kHeldAtMost = 2 * 4;
+
 int count_of(Json& sweep, const char* state) { return sweep["counts"][state].get<int>(); }
 
 int done_of(Json& sweep) {
@@ -212,7 +216,8 @@ TEST_F(Durability, KillNineDuringASweepLosesAndDuplicatesNothing) {
     if (attempts[i] == 2) retried.insert(static_cast<int>(i));
   }
   EXPECT_EQ(retried, running_at_kill) << "the points retried are the ones running at the kill";
-  EXPECT_LE(retried.size(), 2u) << "more points retried than there are workers";
+  EXPECT_LE(retried.size(), static_cast<std::size_t>(kHeldAtMost))
+      << "more points retried than the workers hold (2 workers x a batch of 4)";
 }
 
 TEST_F(Durability, SigtermExitsPromptlyAndTheSweepCompletesOnRestart) {
@@ -279,7 +284,7 @@ TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
   EXPECT_EQ(done_of(sweep), total);
   const int failed = count_of(sweep, "failed");
   EXPECT_EQ(failed, static_cast<int>(running_at_kill.size())) << sweep.dump();
-  EXPECT_LE(failed, 2) << "more points abandoned than there are workers: " << sweep.dump();
+  EXPECT_LE(failed, kHeldAtMost) << "more points abandoned than the workers hold: " << sweep.dump();
   Json abandoned = again.get(url + "/results?state=failed").json();
   EXPECT_EQ(abandoned["total"], failed);
   for (Json& item : abandoned["items"]) {

@@ -188,7 +188,13 @@ void WorkerPool::worker_loop(unsigned number) {
 
 std::vector<WorkerPool::QueueKey> WorkerPool::queues_in_rotation() {
   std::vector<QueueKey> queues = {{0, 0}};
-  for (const std::int64_t id : store_.sweeps_with_queued_points()) queues.emplace_back(1, id);
+  const std::vector<store::QueuedSweep> sweeps = store_.queued_sweeps();
+  for (const store::QueuedSweep& sweep : sweeps) queues.emplace_back(1, sweep.id);
+  {
+    std::lock_guard lock(rotation_mutex_);
+    queued_points_.clear();
+    for (const store::QueuedSweep& sweep : sweeps) queued_points_[sweep.id] = sweep.queued;
+  }
   {
     std::lock_guard lock(studies_mutex_);
     if (study_slots_taken_ < max_running_studies(workers())) queues.emplace_back(2, 0);
@@ -203,6 +209,20 @@ std::vector<WorkerPool::QueueKey> WorkerPool::queues_in_rotation() {
     if (!(q > last_served_)) rotation.push_back(q);
   }
   return rotation;
+}
+
+std::uint64_t WorkerPool::point_batch(std::int64_t sweep_id) {
+  // A full batch only while the sweep has four of them per worker here: the
+  // last points of a sweep spread over every worker instead of waiting in
+  // one worker's batch (a 3-point sweep on 2 workers runs 2 at once).
+  std::uint64_t queued = 0;
+  {
+    std::lock_guard lock(rotation_mutex_);
+    const auto found = queued_points_.find(sweep_id);
+    if (found != queued_points_.end()) queued = found->second;
+  }
+  const std::uint64_t share = queued / (4 * std::max(1u, workers()));
+  return std::clamp<std::uint64_t>(share, 1, std::max<std::uint64_t>(1, limits_.point_batch));
 }
 
 bool WorkerPool::claim_and_run(const std::string& worker) {
@@ -230,10 +250,10 @@ bool WorkerPool::try_queue(const QueueKey& queue, const std::string& worker) {
     return true;
   }
   if (kind == 1) {
-    const std::optional<store::PointRow> point = store_.claim_point(id, worker);
-    if (!point) return false;
+    const std::vector<store::PointRow> points = store_.claim_points(id, worker, point_batch(id));
+    if (points.empty()) return false;
     served();
-    run_point(id, *point, worker);
+    run_points(id, points, worker);
     return true;
   }
   // A slot is taken before the claim, so two idle workers cannot both start
@@ -275,33 +295,55 @@ void WorkerPool::run_job(const store::JobRow& job) {
   store_.finish_job(job.id, claim, run.outcome);
 }
 
-void WorkerPool::run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker) {
-  const store::Claim claim = store::claim_of(point);
-  RunningUnits::Registration running(
-      running_, UnitKind::Sweep, sweep_id,
-      store::HeldUnit{store::UnitKind::Point, sweep_id, point.index, claim});
-  stop_if_stopping(running);
-  store::PointOutcome outcome;
+void WorkerPool::run_points(std::int64_t sweep_id, const std::vector<store::PointRow>& points,
+                            const std::string& worker) {
+  // Every point of the batch is registered (and so renewed by the heartbeat)
+  // from its claim on, also while it waits for the ones before it.
+  std::vector<std::unique_ptr<RunningUnits::Registration>> running;
+  for (const store::PointRow& point : points) {
+    running.push_back(std::make_unique<RunningUnits::Registration>(
+        running_, UnitKind::Sweep, sweep_id,
+        store::HeldUnit{store::UnitKind::Point, sweep_id, point.index, store::claim_of(point)}));
+    stop_if_stopping(*running.back());
+  }
+  std::vector<store::PointOutcome> outcomes;
+  std::shared_ptr<const study::SweepGrid> grid;
+  std::string error;
   try {
     const std::optional<store::SweepRow> sweep = store_.sweep(sweep_id);
     if (!sweep) return;
-    if (sweep->cancel_requested) running.cancel();  // a cancel before the registration
-    const auto grid = grids_.get(sweep_id, sweep->spec_json);
-    const study::PointResult result = study::evaluate_point(
-        *grid, point.index, nullptr,
-        core::RunLimits{&running.token(), limits_.max_simulated_time_s});
-    if (result.stopped) {
-      store_.release_point(sweep_id, point.index, claim);  // cancelled if asked, else queued
-      return;
+    if (sweep->cancel_requested) {  // a cancel before the registration
+      for (auto& r : running) r->cancel();
     }
-    outcome = codec::point_outcome(result);
+    grid = grids_.get(sweep_id, sweep->spec_json);
   } catch (const std::exception& e) {
-    outcome.index = point.index;
-    outcome.state = store::State::Failed;
-    outcome.error = e.what();
+    error = e.what();  // the spec cannot be read: every point fails with why
   }
-  outcome.attempt = claim.attempt;
-  store_.finish_points(sweep_id, worker, {outcome});
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const store::PointRow& point = points[k];
+    const store::Claim claim = store::claim_of(point);
+    store::PointOutcome outcome;
+    try {
+      if (!grid) throw std::runtime_error(error);
+      const study::PointResult result = study::evaluate_point(
+          *grid, point.index, nullptr,
+          core::RunLimits{&running[k]->token(), limits_.max_simulated_time_s});
+      if (result.stopped) {
+        store_.release_point(sweep_id, point.index, claim);  // cancelled if asked, else queued
+        continue;
+      }
+      outcome = codec::point_outcome(result);
+    } catch (const std::exception& e) {
+      outcome = store::PointOutcome{};
+      outcome.index = point.index;
+      outcome.state = store::State::Failed;
+      outcome.error = e.what();
+    }
+    outcome.attempt = claim.attempt;
+    outcomes.push_back(std::move(outcome));
+  }
+  // One transaction for the batch's results.
+  if (!outcomes.empty()) store_.finish_points(sweep_id, worker, outcomes);
 }
 
 void WorkerPool::run_study(const store::StudyRow& study) {

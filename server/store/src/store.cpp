@@ -30,6 +30,12 @@ std::vector<EvaluationRow> Store::evaluations(std::int64_t study_id) {
   return evaluations_after(study_id, -1, std::numeric_limits<std::uint64_t>::max());
 }
 
+std::vector<std::int64_t> Store::sweeps_with_queued_points() {
+  std::vector<std::int64_t> ids;
+  for (const QueuedSweep& sweep : queued_sweeps()) ids.push_back(sweep.id);
+  return ids;
+}
+
 std::optional<PointRow> Store::claim_point(std::int64_t sweep_id, const std::string& worker) {
   std::vector<PointRow> claimed = claim_points(sweep_id, worker, 1);
   if (claimed.empty()) return std::nullopt;

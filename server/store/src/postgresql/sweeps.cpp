@@ -86,14 +86,14 @@ Admission PostgresStore::admit_sweep(const std::string& spec_json,
   });
 }
 
-std::vector<std::int64_t> PostgresStore::sweeps_with_queued_points() {
+std::vector<QueuedSweep> PostgresStore::queued_sweeps() {
   return impl_->run([](pg::Connection& connection) {
     const pg::Result found = connection.exec(
-        "SELECT id FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
+        "SELECT id, queued FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
         "AND NOT cancel_requested ORDER BY id");
-    std::vector<std::int64_t> ids;
-    for (int i = 0; i < found.rows(); ++i) ids.push_back(found.int64(i, 0));
-    return ids;
+    std::vector<QueuedSweep> sweeps;
+    for (int i = 0; i < found.rows(); ++i) sweeps.push_back(QueuedSweep{found.int64(i, 0), found.uint64(i, 1)});
+    return sweeps;
   });
 }
 

@@ -53,14 +53,14 @@ Admission SqliteStore::admit_sweep(const std::string& spec_json,
   return admission;
 }
 
-std::vector<std::int64_t> SqliteStore::sweeps_with_queued_points() {
+std::vector<QueuedSweep> SqliteStore::queued_sweeps() {
   auto connection = impl_->pool.acquire();
   auto query = connection->prepare(
-      "SELECT id FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
+      "SELECT id, queued FROM sweeps WHERE state IN ('queued', 'running') AND queued > 0 "
       "AND cancel_requested = 0 ORDER BY id");
-  std::vector<std::int64_t> ids;
-  while (query->step()) ids.push_back(query->column_int64(0));
-  return ids;
+  std::vector<QueuedSweep> sweeps;
+  while (query->step()) sweeps.push_back(QueuedSweep{query->column_int64(0), query->column_uint64(1)});
+  return sweeps;
 }
 
 // Claims and results share their transaction with concurrent writers (group commit).

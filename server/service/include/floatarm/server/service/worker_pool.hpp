@@ -18,10 +18,16 @@
 // workers' polling, every 200 ms without notifications, every 2 s with them
 // (a notification is lost while disconnected: polling stays as the fallback).
 //
+// Batches: a worker claims up to ServiceLimits::point_batch points of a sweep
+// in one statement and writes their results in one transaction (the store's
+// cost per point falls with the batch; docs/benchmarks.md, "Issue 13"), while
+// the sweep has four batches per worker queued; its last points go one at a
+// time, so they spread over every worker.
+//
 // Fairness: the queues are served in rotation, one unit each: the job queue
 // (FIFO), then each sweep with queued points (oldest first), then the study
 // queue, then around again. A 100 000-point sweep therefore delays a single
-// job by one point, not by the sweep. Studies are long (minutes), so at most
+// job by one batch of points, not by the sweep. Studies are long (minutes), so at most
 // workers − 1 of them run at once when there are two workers or more: one
 // worker always stays for jobs and points.
 //
@@ -83,8 +89,12 @@ class WorkerPool {
   bool claim_and_run(const std::string& worker);  // false when nothing was claimed
   std::vector<QueueKey> queues_in_rotation();
   bool try_queue(const QueueKey& queue, const std::string& worker);
+  std::uint64_t point_batch(std::int64_t sweep_id);  // how many points to claim at once
   void run_job(const store::JobRow& job);  // under the claim the row carries
-  void run_point(std::int64_t sweep_id, const store::PointRow& point, const std::string& worker);
+  // A batch of claimed points of one sweep, run in index order, their results
+  // written in one transaction.
+  void run_points(std::int64_t sweep_id, const std::vector<store::PointRow>& points,
+                  const std::string& worker);
   void run_study(const store::StudyRow& study);
   // After a unit is registered: a stop that came before it reaches it too.
   void stop_if_stopping(RunningUnits::Registration& running);
@@ -105,6 +115,7 @@ class WorkerPool {
 
   std::mutex rotation_mutex_;
   QueueKey last_served_{-1, 0};
+  std::map<std::int64_t, std::uint64_t> queued_points_;  // by sweep, at the last rotation
 
   RunningUnits running_;
 

@@ -130,6 +130,11 @@ struct SweepRow {
   PointCounts counts;  // consistent with the point rows (same transaction)
 };
 
+struct QueuedSweep {
+  std::int64_t id = 0;
+  std::uint64_t queued = 0;  // its points waiting for a claim
+};
+
 // What a sweep point is, known at submission (filter columns).
 struct NewPoint {
   std::uint64_t index = 0;

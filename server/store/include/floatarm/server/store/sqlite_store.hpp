@@ -56,7 +56,7 @@ class SqliteStore final : public Store {
   Admission admit_sweep(const std::string& spec_json, const std::vector<NewPoint>& points,
                         std::uint64_t queue_limit,
                         const std::optional<IdempotencyKey>& key = std::nullopt) override;
-  std::vector<std::int64_t> sweeps_with_queued_points() override;
+  std::vector<QueuedSweep> queued_sweeps() override;
   std::vector<PointRow> claim_points(std::int64_t sweep_id, const std::string& worker,
                                      std::uint64_t limit) override;
   std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,

@@ -141,8 +141,10 @@ class Store {
                                 const std::optional<IdempotencyKey>& key = std::nullopt) = 0;
   // admit_sweep without a limit
   std::int64_t insert_sweep(const std::string& spec_json, const std::vector<NewPoint>& points);
-  // Sweeps that have queued points and no cancel request, oldest first.
-  virtual std::vector<std::int64_t> sweeps_with_queued_points() = 0;
+  // Sweeps that have queued points and no cancel request, oldest first, with
+  // how many are queued.
+  virtual std::vector<QueuedSweep> queued_sweeps() = 0;
+  std::vector<std::int64_t> sweeps_with_queued_points();  // their ids
   // Up to `limit` of the lowest-index queued points of the sweep, in index
   // order, in one statement (a batch saves round trips); marks the sweep running.
   virtual std::vector<PointRow> claim_points(std::int64_t sweep_id, const std::string& worker,
