@@ -168,6 +168,14 @@ void Connection::exec_script(const std::string& sql) {
   if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) fail(result.result_, "statement");
 }
 
+Result Connection::query(const std::string& sql) {
+  if (!healthy()) throw Error("PostgreSQL (" + redacted_ + "): the connection is closed", "", true);
+  Result result(PQexec(connection_, sql.c_str()));
+  const ExecStatusType status = PQresultStatus(result.result_);
+  if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) fail(result.result_, "query");
+  return result;
+}
+
 Transaction::Transaction(Connection& connection, Mode mode) : connection_(connection) {
   connection_.exec_script(mode == Mode::Snapshot ? "BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY"
                                                  : "BEGIN");

@@ -91,6 +91,7 @@ class ArrayLiteral {
   void add(bool value) { separate(); text_ += value ? "t" : "f"; }
   void add(double value);  // not finite -> NULL
   void add(std::string_view value);  // quoted and escaped
+  void add_null() { separate(); text_ += "NULL"; }
   std::string finish() { return text_ + "}"; }
 
  private:
@@ -113,6 +114,9 @@ class Connection {
   Result exec(const std::string& sql, const Params& params = {});
   // Runs one or more statements without parameters (transaction control, the schema).
   void exec_script(const std::string& sql);
+  // Runs one statement without preparing it and returns its rows: for FETCH
+  // from a cursor, which PostgreSQL cannot prepare.
+  Result query(const std::string& sql);
 
   // False once the connection broke: the pool drops it.
   bool healthy() const;
