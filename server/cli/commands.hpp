@@ -15,5 +15,6 @@ const Command& sweep_command();
 const Command& study_command();
 const Command& serve_command();
 const Command& worker_command();
+const Command& store_command();
 
 }  // namespace floatarm::server::cli

@@ -18,7 +18,8 @@ namespace {
 #define FLOATARM_VERSION "unknown"
 #endif
 
-const std::array kCommands = {&serve_command(),     &worker_command(),   &run_command(),      &sweep_command(),    &study_command(),
+const std::array kCommands = {&serve_command(),    &worker_command(),    &store_command(),
+                               &run_command(),      &sweep_command(),     &study_command(),
                                &reproduce_command(), &dynamics_command(), &simulate_command()};
 
 const Command* find_command(const std::string& name) {
