@@ -229,9 +229,14 @@ int migrate(Connection& connection) {
   // first has committed, then sees its versions (each statement of a READ
   // COMMITTED transaction reads what was committed before it began).
   connection.exec_script(kMigrationLock);
-  connection.exec_script(
-      "CREATE TABLE IF NOT EXISTS schema_migrations (version INTEGER PRIMARY KEY, "
-      "applied_ms BIGINT NOT NULL)");
+  // Created only when missing: CREATE TABLE IF NOT EXISTS needs the CREATE
+  // right on the schema even when the table exists, and a role that only
+  // reads and writes rows (docs/deploy.md, "Security") must be able to open
+  // an up-to-date database.
+  if (!connection.exec("SELECT to_regclass('schema_migrations') IS NOT NULL").boolean(0, 0)) {
+    connection.exec_script(
+        "CREATE TABLE schema_migrations (version INTEGER PRIMARY KEY, applied_ms BIGINT NOT NULL)");
+  }
   const Result current =
       connection.exec("SELECT COALESCE(MAX(version), 0) FROM schema_migrations");
   const int version = current.int32(0, 0);
