@@ -323,11 +323,22 @@ TEST_F(BadRequests, HealthAndOpenApi) {
         "/api/v1/jobs/{id}/cancel", "/api/v1/sweeps", "/api/v1/sweeps/{id}",
         "/api/v1/sweeps/{id}/results", "/api/v1/sweeps/{id}/cancel", "/api/v1/studies",
         "/api/v1/studies/{id}", "/api/v1/studies/{id}/evaluations", "/api/v1/studies/{id}/cancel",
-        "/api/v1/heuristics", "/api/v1/coefficients"}) {
+        "/api/v1/heuristics", "/api/v1/coefficients", "/api/v1/workers"}) {
     EXPECT_TRUE(doc["paths"].contains(path)) << "OpenAPI lacks " << path;
   }
   // No CORS headers unless --cors-origin.
   EXPECT_TRUE(health.header("Access-Control-Allow-Origin").empty());
+  // The server's own process, as the store knows it: 2 worker threads, alive.
+  const Reply workers = http.get("/api/v1/workers");
+  ASSERT_EQ(workers.status, 200) << workers.describe();
+  Json w = workers.json();
+  EXPECT_EQ(w["backend"], "sqlite");
+  EXPECT_EQ(w["lease_s"], 1.0);  // the tests' --lease-s
+  ASSERT_EQ(w["items"].size(), 1u) << w.dump();
+  EXPECT_EQ(w["items"][0]["role"], "serve");
+  EXPECT_EQ(w["items"][0]["threads"], 2);
+  EXPECT_EQ(w["items"][0]["status"], "running");
+  EXPECT_EQ(w["items"][0]["id"].get<std::string>().rfind(w["items"][0]["host"].get<std::string>() + "/", 0), 0u);
 }
 
 }  // namespace

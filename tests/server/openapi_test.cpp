@@ -49,6 +49,7 @@ struct Route {
 const std::vector<Route>& routes() {
   static const std::vector<Route> all = {
       {"/api/v1/health", "get", {"200", "500"}},
+      {"/api/v1/workers", "get", {"200", "500"}},
       {"/api/v1/openapi.json", "get", {"200"}},
       {"/api/v1/heuristics", "post", {"200", "400", "413", "422", "500"}},
       {"/api/v1/coefficients", "get", {"200", "500"}},
