@@ -102,6 +102,7 @@ Json point_json(const study::SweepGrid& grid, const store::PointRow& row) {
   Json out = {{"index", row.index},
               {"state", state_json(row.state)},
               {"attempts", row.attempts},
+              {"worker", row.worker.empty() ? Json(nullptr) : Json(row.worker)},
               {"mass_ratio", number_or_null(row.point.mass_ratio)},
               {"target_m",
                Json::array({row.point.target_x_m, row.point.target_y_m, row.point.target_z_m})},
