@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "api_fixture.hpp"
+#include "sweep_results.hpp"
 
 namespace floatarm::apitest {
 namespace {
@@ -25,27 +26,6 @@ Json durable_sweep() {
   doc["axes"]["targets"] = {{"x_m", {{"from", -2}, {"to", 2}, {"step", 0.5}}},
                             {"y_m", {{"from", -2}, {"to", 2}, {"step", 0.5}}}};
   return doc;  // 3 × 9 × 9 = 243 points (162 sanitized)
-}
-
-int count_of(Json& sweep, const char* state) { return sweep["counts"][state].get<int>(); }
-
-int done_of(Json& sweep) {
-  return count_of(sweep, "succeeded") + count_of(sweep, "failed") + count_of(sweep, "cancelled");
-}
-
-// Every result of a sweep, page by page (100 a page).
-std::vector<Json> all_results(Api& http, const std::string& url, int total) {
-  std::vector<Json> items;
-  for (int offset = 0; offset < total + 100; offset += 100) {
-    const Reply page = http.get(url + "/results?limit=100&offset=" + std::to_string(offset));
-    EXPECT_EQ(page.status, 200) << page.describe();
-    if (page.status != 200) break;
-    Json p = page.json();
-    EXPECT_EQ(p["total"], total);
-    for (Json& item : p["items"]) items.push_back(item);
-    if (p["items"].empty()) break;
-  }
-  return items;
 }
 
 // The points of sweep `sweep_id` that the database says are running, read

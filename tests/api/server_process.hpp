@@ -174,7 +174,58 @@ struct ServerOptions {
   std::vector<std::string> extra_args;               // e.g. {"--token", "t"}
   std::map<std::string, std::string> extra_env;      // added to the environment
   std::chrono::milliseconds start_timeout = 20000ms;
+  // Where the stderr files go; empty = the database file's folder. Needed
+  // when `db` is a URI (postgresql://...), which has no folder.
+  fs::path log_dir;
 };
+
+// A process started by spawn_floatarm: its pid and the read end of its stdout.
+struct Spawned {
+  pid_t pid = -1;
+  int stdout_fd = -1;
+};
+
+// posix_spawn of `args` (args[0] is the program), stdin from /dev/null,
+// stdout on a pipe, stderr into `stderr_path`, in this process's environment
+// less FLOATARM_TOKEN (a developer's token must not change what the tests
+// see) plus `extra_env`. Throws when the program cannot be started.
+inline Spawned spawn_floatarm(std::vector<std::string> args,
+                              const std::map<std::string, std::string>& extra_env,
+                              const fs::path& stderr_path) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const std::string key = entry.substr(0, entry.find('='));
+    if (key == "FLOATARM_TOKEN" || extra_env.count(key) != 0) continue;
+    env_text.push_back(entry);
+  }
+  for (const auto& [key, value] : extra_env) env_text.push_back(key + "=" + value);
+  std::vector<char*> envp;
+  for (std::string& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (rc != 0) {
+    ::close(fds[0]);
+    throw std::runtime_error("posix_spawn " + args[0] + ": " + std::strerror(rc));
+  }
+  return Spawned{pid, fds[0]};
+}
 
 // `floatarm serve --db <db> --port 0 --workers N --lease-s S [extra]`, its stdout on a
 // pipe (drained by a thread after the port line, so the server never blocks
@@ -196,47 +247,16 @@ class ServerProcess {
     if (pid_ > 0) throw std::runtime_error("server already running");
     join_drain();
     ++starts_;
-    stderr_path_ = db_.parent_path() / ("server-stderr-" + std::to_string(starts_) + ".txt");
+    const fs::path logs = options_.log_dir.empty() ? db_.parent_path() : options_.log_dir;
+    stderr_path_ = logs / ("server-stderr-" + std::to_string(starts_) + ".txt");
 
     std::vector<std::string> args = {cli_.string(), "serve", "--db", db_.string(), "--port", "0",
                                      "--workers", std::to_string(options_.workers), "--lease-s",
                                      options_.lease_s};
     args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
-    // The environment without FLOATARM_TOKEN (a developer's token must not
-    // change what the tests see), plus the test's own variables.
-    std::vector<std::string> env_text;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string entry(*e);
-      const std::string key = entry.substr(0, entry.find('='));
-      if (key == "FLOATARM_TOKEN" || options_.extra_env.count(key) != 0) continue;
-      env_text.push_back(entry);
-    }
-    for (const auto& [key, value] : options_.extra_env) env_text.push_back(key + "=" + value);
-    std::vector<char*> envp;
-    for (std::string& e : env_text) envp.push_back(e.data());
-    envp.push_back(nullptr);
-
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    pid_t pid = -1;
-    const int rc = ::posix_spawn(&pid, cli_.c_str(), &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(fds[1]);
-    if (rc != 0) {
-      ::close(fds[0]);
-      throw std::runtime_error("posix_spawn " + cli_.string() + ": " + std::strerror(rc));
-    }
-    pid_ = pid;
+    const Spawned spawned = spawn_floatarm(std::move(args), options_.extra_env, stderr_path_);
+    const int stdout_fd = spawned.stdout_fd;
+    pid_ = spawned.pid;
     exit_status_.reset();
 
     // Read stdout until the line `floatarm: listening on http://HOST:PORT`.
@@ -248,21 +268,21 @@ class ServerProcess {
       const auto left =
           std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
       if (left <= 0) {
-        ::close(fds[0]);
+        ::close(stdout_fd);
         kill9();
         throw std::runtime_error("the server printed no port within " +
                                  std::to_string(options_.start_timeout.count()) +
                                  " ms; stdout: " + out + "; stderr: " + stderr_text());
       }
-      pollfd p{fds[0], POLLIN, 0};
+      pollfd p{stdout_fd, POLLIN, 0};
       const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 200)));
       if (ready > 0) {
         char buffer[4096];
-        const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+        const ssize_t n = ::read(stdout_fd, buffer, sizeof buffer);
         if (n > 0) {
           out.append(buffer, static_cast<std::size_t>(n));
         } else if (n == 0) {  // stdout closed: the server is going away
-          ::close(fds[0]);
+          ::close(stdout_fd);
           const int status = wait_exit(5000ms);
           throw std::runtime_error("the server closed stdout before printing its port (" +
                                    describe_status(status) + "); stdout: " + out +
@@ -278,22 +298,21 @@ class ServerProcess {
           host_ = address.substr(0, colon);
           port_ = std::atoi(address.c_str() + colon + 1);
           if (port_ <= 0) {
-            ::close(fds[0]);
+            ::close(stdout_fd);
             kill9();
             throw std::runtime_error("cannot read a port from: " + out);
           }
         }
       }
       if (port_ == 0 && !alive()) {
-        ::close(fds[0]);
+        ::close(stdout_fd);
         throw std::runtime_error("the server exited before printing its port (" +
                                  describe_status(*exit_status_) + "); stdout: " + out +
                                  "; stderr: " + stderr_text());
       }
     }
     startup_stdout_ = out;
-    const int read_fd = fds[0];
-    drain_ = std::thread([read_fd] {
+    drain_ = std::thread([read_fd = stdout_fd] {
       char buffer[4096];
       while (::read(read_fd, buffer, sizeof buffer) > 0) {
       }
