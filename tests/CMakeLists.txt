@@ -98,6 +98,28 @@ if(FLOATARM_API_TESTS)
   gtest_discover_tests(floatarm_api_load_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 endif()
 
+# Several `floatarm worker` processes and a `floatarm serve --workers 0` front
+# end on one store (a database of the shared throwaway PostgreSQL server, or
+# one SQLite file): kill -9, SIGSTOP past a lease, the front end killed, the
+# database crashed. Slow (about 2 minutes in all) and timing-bound, so each
+# test runs alone (RUN_SERIAL), in the release build only (not built with the
+# sanitizers), with the label `scale` (ctest -L scale, or -LE scale to leave
+# them out).
+file(GLOB FLOATARM_SCALE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scale/*_test.cpp)
+if(FLOATARM_WITH_POSTGRESQL AND NOT FLOATARM_SANITIZE AND FLOATARM_SCALE_TESTS)
+  add_executable(floatarm_scale_tests ${FLOATARM_SCALE_TESTS})
+  target_link_libraries(floatarm_scale_tests PRIVATE floatarm_test_postgres PkgConfig::HTTPLIB
+    nlohmann_json::nlohmann_json Threads::Threads GTest::gtest_main)
+  target_include_directories(floatarm_scale_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/api
+                                                          ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(floatarm_scale_tests PRIVATE
+    FLOATARM_CLI_PATH="$<TARGET_FILE:floatarm>"
+    FLOATARM_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(floatarm_scale_tests floatarm)
+  gtest_discover_tests(floatarm_scale_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES RUN_SERIAL TRUE LABELS scale TIMEOUT 150)
+endif()
+
 if(FLOATARM_WITH_MUJOCO)
   find_package(mujoco REQUIRED)
   file(GLOB FLOATARM_MUJOCO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/*_test.cpp)

@@ -1,0 +1,382 @@
+// Several `floatarm worker` processes and a `floatarm serve --workers 0` front
+// end on one PostgreSQL database: every point of a 2000-point sweep runs
+// exactly once and gives the results of one process; a worker killed (-9) or
+// stopped (SIGSTOP) past its lease has its point redone once and its late
+// result refused; the front end killed, or the database crashed and
+// restarted, loses and duplicates nothing; a study whose worker is killed is
+// resumed by another with the evaluations of an uninterrupted run.
+
+#include <cstdio>
+#include <cstring>
+
+#include "scale_fixture.hpp"
+
+namespace floatarm::apitest {
+namespace {
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Timings for the report: on stdout (run the program to see them) and as test properties.
+void report_timing(const char* what, double seconds) {
+  std::printf("[   timing ] %s: %.2f s\n", what, seconds);
+  ::testing::Test::RecordProperty(what, std::to_string(seconds));
+}
+
+// At most `limit` failures of one kind are printed.
+class FailureBudget {
+ public:
+  explicit FailureBudget(int limit) : left_(limit) {}
+  bool take() { return left_-- > 0; }
+
+ private:
+  int left_;
+};
+
+TEST_F(PostgresScaleTest, FourWorkerProcessesRunEveryPointOnceWithTheResultsOfOneProcess) {
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 4; ++i) start_worker(uri_);
+  Api http = front.api();
+  const Json doc = scale_sweep();
+
+  const auto t0 = Clock::now();
+  const std::string url = submit_sweep(http, doc, kScalePoints);
+  ASSERT_FALSE(url.empty());
+  auto [sweep, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << sweep.dump();
+  report_timing("four worker processes, 2000 points", seconds_since(t0));
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kScalePoints) << sweep.dump();
+  EXPECT_EQ(counted_of(sweep), kScalePoints) << sweep.dump();
+
+  const FinishedSweep many = read_finished(http, url, kScalePoints);
+  FailureBudget budget(5);
+  int retried = 0;
+  for (int i = 0; i < kScalePoints; ++i) {
+    if (many.attempts[static_cast<std::size_t>(i)] == 1) continue;
+    ++retried;
+    if (budget.take()) ADD_FAILURE() << "point " << i << ": " << many.items[static_cast<std::size_t>(i)].dump();
+  }
+  EXPECT_EQ(retried, 0) << "points claimed more than once";
+  const std::map<std::string, int> per_process = points_per_process(many);
+  EXPECT_GE(per_process.size(), 2u) << "one process did every point";
+  for (const auto& [process, points] : per_process) {
+    EXPECT_EQ(process.rfind("(not", 0), std::string::npos) << process << ": " << points << " points";
+    std::printf("[   points ] %s: %d\n", process.c_str(), points);
+  }
+
+  // GET /workers lists the four worker processes and the front end, running.
+  const Json listed = http.get("/api/v1/workers").json();
+  EXPECT_EQ(listed["backend"], "postgresql") << listed.dump();
+  int running_workers = 0;
+  for (const Json& item : listed["items"]) {
+    if (item["role"] == "worker" && item["status"] == "running") ++running_workers;
+  }
+  EXPECT_EQ(running_workers, 4) << listed.dump();
+
+  // The same sweep in one process (serve --workers 1) on a second database:
+  // the physics is deterministic, so each point's result is the same.
+  ServerProcess& single = start_front(another_database_uri("single"), 1);
+  Api one = single.api();
+  const auto t1 = Clock::now();
+  const std::string single_url = submit_sweep(one, doc, kScalePoints);
+  ASSERT_FALSE(single_url.empty());
+  auto [alone, alone_final] = wait_for_state(one, single_url, 120s);
+  ASSERT_TRUE(alone_final) << alone.dump();
+  report_timing("one process, 2000 points", seconds_since(t1));
+  EXPECT_EQ(alone["state"], "succeeded") << alone.dump();
+  const FinishedSweep reference = read_finished(one, single_url, kScalePoints);
+  ASSERT_EQ(reference.items.size(), many.items.size());
+  FailureBudget mismatches(5);
+  int different = 0;
+  for (std::size_t i = 0; i < many.items.size(); ++i) {
+    const Json a = physics_of(many.items[i]);
+    const Json b = physics_of(reference.items[i]);
+    EXPECT_TRUE(a.is_object()) << many.items[i].dump();
+    if (a == b) continue;
+    ++different;
+    if (mismatches.take()) ADD_FAILURE() << "point " << i << ": four processes " << a << ", one " << b;
+  }
+  EXPECT_EQ(different, 0);
+}
+
+TEST_F(PostgresScaleTest, AWorkerKilledWhileItHoldsAPointHasItRedoneOnceAfterItsLease) {
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 4; ++i) start_worker(uri_);
+  Api http = front.api();
+  const std::string url = submit_sweep(http, scale_sweep(), kScalePoints);
+  ASSERT_FALSE(url.empty());
+  const long long id = id_from_url(url);
+  const Json before = wait_until_done(http, url, kScalePoints / 20);
+  ASSERT_FALSE(HasFailure());
+
+  WorkerProcess& victim = *workers_[1];
+  const std::set<int> held = pause_while_holding(victim, id);
+  ASSERT_FALSE(held.empty());
+  EXPECT_EQ(held.size(), 1u) << "a worker of one thread holds one point at a time";
+  victim.kill9();
+  const auto killed_at = Clock::now();
+  // Read again once nothing of it can commit: what the database will take back.
+  std::this_thread::sleep_for(100ms);
+  const std::set<int> held_at_kill = running_under(id, victim);
+  EXPECT_EQ(held_at_kill, held) << "the points read while it was stopped are the ones it held at the kill";
+  const Json at_kill = http.get(url).json();
+  ASSERT_LT(done_of(at_kill), kScalePoints) << "the sweep finished before the kill: make it larger";
+
+  // The front end lists it as silent once its heartbeat is a lease old.
+  auto [listed, silent] = poll_until(
+      [&] { return http.get("/api/v1/workers").json(); },
+      [&](const Json& l) {
+        for (const Json& item : l["items"]) {
+          if (item["id"] == victim.id()) return item["status"] == "silent";
+        }
+        return false;
+      },
+      10s, 50ms);
+  EXPECT_TRUE(silent) << listed.dump();
+
+  // Its point comes back after the lease and is redone once by another.
+  const int point = *held.begin();
+  auto [row, redone] = poll_until([&] { return point_row(id, point); },
+                                  [](const std::string& r) { return r.rfind("succeeded ", 0) == 0; }, 30s, 10ms);
+  EXPECT_TRUE(redone) << row;
+  report_timing("kill -9 to the point redone (lease 1 s)", seconds_since(killed_at));
+
+  auto [sweep, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kScalePoints) << sweep.dump();
+  EXPECT_EQ(counted_of(sweep), kScalePoints) << sweep.dump();
+  const FinishedSweep finished = read_finished(http, url, kScalePoints);
+  FailureBudget budget(5);
+  for (int i = 0; i < kScalePoints; ++i) {
+    const int expected = held_at_kill.count(i) != 0 ? 2 : 1;
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (finished.attempts[k] != expected && budget.take()) {
+      ADD_FAILURE() << "point " << i << " (expected " << expected << " attempts): " << finished.items[k].dump();
+    }
+    if (held_at_kill.count(i) != 0) {
+      EXPECT_FALSE(victim.owns(finished.workers[k])) << "redone by another worker: " << finished.items[k].dump();
+    }
+  }
+}
+
+TEST_F(PostgresScaleTest, AWorkerStoppedPastItsLeaseHasItsLateResultRefused) {
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 4; ++i) start_worker(uri_);
+  Api http = front.api();
+  const std::string url = submit_sweep(http, scale_sweep(), kScalePoints);
+  ASSERT_FALSE(url.empty());
+  const long long id = id_from_url(url);
+  wait_until_done(http, url, kScalePoints / 20);
+  ASSERT_FALSE(HasFailure());
+
+  WorkerProcess& sleeper = *workers_[2];
+  const std::set<int> held = pause_while_holding(sleeper, id);
+  ASSERT_EQ(held.size(), 1u);
+  const auto stopped_at = Clock::now();
+  const int point = *held.begin();
+  const std::string owned = "starts_with(worker, " + sql_quoted(sleeper.id() + "#") + ")";
+
+  // The others take the point back once its lease passed and redo it.
+  auto [row, redone] = poll_until([&] { return point_row(id, point); },
+                                  [](const std::string& r) { return r.rfind("succeeded 2 ", 0) == 0; }, 30s, 10ms);
+  ASSERT_TRUE(redone) << "point " << point << ": " << row;
+  report_timing("SIGSTOP to the point redone by another (lease 1 s)", seconds_since(stopped_at));
+  const std::string replacement = row.substr(std::strlen("succeeded 2 "));
+  EXPECT_FALSE(sleeper.owns(replacement)) << row;
+  std::this_thread::sleep_until(stopped_at + 3s);
+  const Json before_resume = http.get(url).json();
+  ASSERT_LT(done_of(before_resume), kScalePoints) << "the sweep finished while the worker was stopped";
+
+  // SIGCONT: it finishes its run (or sees the lease lost) and its result is
+  // refused; then it goes on claiming points. Its next claim comes after the
+  // late finish (one thread), so a point claimed after the resume means the
+  // late finish was tried.
+  const int claimed_before = std::stoi(query("SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " +
+                                             std::to_string(id) + " AND " + owned));
+  const auto resumed_at = Clock::now();
+  sleeper.resume();
+  auto [claimed_after, went_on] = poll_until(
+      [&] {
+        return std::stoi(query("SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " + std::to_string(id) +
+                               " AND " + owned));
+      },
+      [&](int n) { return n > claimed_before; }, 20s, 10ms);
+  EXPECT_TRUE(went_on) << "the resumed worker claimed nothing more; stderr: " << sleeper.stderr_text();
+  report_timing("SIGCONT to the resumed worker's next claim", seconds_since(resumed_at));
+  EXPECT_EQ(point_row(id, point), row) << "the late result changed the point";
+
+  auto [sweep, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kScalePoints) << sweep.dump();
+  EXPECT_EQ(counted_of(sweep), kScalePoints) << "counts stay consistent: " << sweep.dump();
+  const FinishedSweep finished = read_finished(http, url, kScalePoints);
+  const std::size_t p = static_cast<std::size_t>(point);
+  EXPECT_EQ(finished.attempts[p], 2) << finished.items[p].dump();
+  EXPECT_EQ(finished.workers[p], replacement) << finished.items[p].dump();
+  FailureBudget budget(5);
+  for (int i = 0; i < kScalePoints; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (i != point && finished.attempts[k] != 1 && budget.take()) ADD_FAILURE() << finished.items[k].dump();
+  }
+  EXPECT_TRUE(sleeper.alive()) << "the resumed worker went on; stderr: " << sleeper.stderr_text();
+}
+
+TEST_F(PostgresScaleTest, TheFrontEndKilledLeavesTheWorkersRunningAndARestartSeesTheEnd) {
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 3; ++i) start_worker(uri_);
+  Api http = front.api();
+  const std::string url = submit_sweep(http, scale_sweep(), kScalePoints);
+  ASSERT_FALSE(url.empty());
+  const long long id = id_from_url(url);
+  wait_until_done(http, url, kScalePoints / 10);
+  ASSERT_FALSE(HasFailure());
+
+  front.kill9();
+  const int at_kill = succeeded_in_database(id);
+  ASSERT_LT(at_kill, kScalePoints) << "the sweep finished before the kill";
+  // The workers go on without it.
+  auto [later, going_on] = poll_until([&] { return succeeded_in_database(id); },
+                                      [&](int n) { return n >= std::min(at_kill + 100, kScalePoints); }, 30s, 20ms);
+  EXPECT_TRUE(going_on) << at_kill << " succeeded at the kill, " << later << " since";
+
+  front.start();  // a new front end on the same database
+  Api again = front.api();
+  auto [sweep, final] = wait_for_state(again, url, 120s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kScalePoints) << sweep.dump();
+  EXPECT_EQ(counted_of(sweep), kScalePoints) << sweep.dump();
+  const FinishedSweep finished = read_finished(again, url, kScalePoints);
+  FailureBudget budget(5);
+  for (int i = 0; i < kScalePoints; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (finished.attempts[k] != 1 && budget.take()) ADD_FAILURE() << "the front end held nothing: " << finished.items[k].dump();
+  }
+  for (const auto& [process, points] : points_per_process(finished)) {
+    EXPECT_EQ(process.rfind("(not", 0), std::string::npos) << process << ": " << points << " points";
+  }
+}
+
+TEST_F(PostgresScaleTest, TheDatabaseCrashedAndRestartedMidSweepLosesAndDuplicatesNothing) {
+  ASSERT_NO_THROW(use_own_server());
+  ServerProcess& front = start_front(uri_);
+  constexpr int kWorkers = 3;
+  for (int i = 0; i < kWorkers; ++i) start_worker(uri_);
+  Api http = front.api();
+  const std::string url = submit_sweep(http, scale_sweep(), kScalePoints);
+  ASSERT_FALSE(url.empty());
+  const long long id = id_from_url(url);
+  wait_until_done(http, url, kScalePoints / 10);
+  ASSERT_FALSE(HasFailure());
+
+  own_pg_->crash();  // pg_ctl stop -m immediate
+  const auto crashed_at = Clock::now();
+  std::this_thread::sleep_for(3s);
+  own_pg_->restart();
+  const auto restarted_at = Clock::now();
+  report_timing("database away (crash to restarted)", std::chrono::duration<double>(restarted_at - crashed_at).count());
+  const int at_restart = succeeded_in_database(id);
+  ASSERT_LT(at_restart, kScalePoints) << "the sweep finished before the crash";
+
+  // The workers reconnect by themselves (back-off up to 5 s) and go on.
+  auto [later, reconnected] = poll_until([&] { return succeeded_in_database(id); },
+                                         [&](int n) { return n > at_restart; }, 30s, 20ms);
+  EXPECT_TRUE(reconnected) << "no point finished in 30 s after the restart";
+  report_timing("restart to the first point finished after it", seconds_since(restarted_at));
+
+  // And so does the front end.
+  auto [sweep, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << sweep.dump() << "; front end stderr: " << front.stderr_text();
+  report_timing("restart to the sweep finished", seconds_since(restarted_at));
+  EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kScalePoints) << sweep.dump();
+  EXPECT_EQ(counted_of(sweep), kScalePoints) << sweep.dump();
+  const FinishedSweep finished = read_finished(http, url, kScalePoints);
+  int retried = 0;
+  FailureBudget budget(5);
+  for (int i = 0; i < kScalePoints; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (finished.attempts[k] == 2) ++retried;
+    if ((finished.attempts[k] < 1 || finished.attempts[k] > 2) && budget.take()) ADD_FAILURE() << finished.items[k].dump();
+  }
+  // Only a point held at the crash can have had its lease pass: one per worker thread.
+  EXPECT_LE(retried, kWorkers) << "points claimed twice";
+  std::printf("[   points ] redone after the outage: %d\n", retried);
+
+  // Every worker process is back (heartbeats again).
+  const Json listed = http.get("/api/v1/workers").json();
+  int running_workers = 0;
+  for (const Json& item : listed["items"]) {
+    if (item["role"] == "worker" && item["status"] == "running") ++running_workers;
+  }
+  EXPECT_EQ(running_workers, kWorkers) << listed.dump();
+}
+
+TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSameEvaluations) {
+  ServerProcess& front = start_front(uri_);
+  WorkerProcess& first = start_worker(uri_);
+  Api http = front.api();
+  // About 45 ms an evaluation: the kill comes after a few of the 24.
+  const Json doc = Json::parse(R"({
+    "training": {
+      "base": {"movement_time_s": 30, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[1, 1], [-1, 2], [0.5, 1.5], [-0.5, 1]]}
+    },
+    "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
+    "optimizer": {"algorithm": "BOBYQA", "maxeval": 24}
+  })");
+  const Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+  const std::string url = url_of("studies", accepted["id"]);
+  auto [some, started] = poll_until(
+      [&] { return http.get(url + "/evaluations").json(); },
+      [](const Json& p) { return p["items"].is_array() && p["items"].size() >= 3; }, 60s, 5ms);
+  ASSERT_TRUE(started) << some.dump();
+  const Json running = http.get(url).json();
+  EXPECT_TRUE(running["worker"].is_string() && first.owns(running["worker"].get<std::string>()))
+      << "the first worker drives the study: " << running.dump();
+  first.kill9();
+  const auto killed_at = Clock::now();
+  std::this_thread::sleep_for(100ms);  // a last evaluation in flight commits, or not
+  const Json early = http.get(url + "/evaluations").json();
+  ASSERT_LT(early["items"].size(), 24u) << "the study finished before the kill";
+
+  // Another worker process takes it once the lease passed and resumes it.
+  WorkerProcess& second = start_worker(uri_);
+  auto [study, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << study.dump();
+  report_timing("kill -9 to the study finished by another worker", seconds_since(killed_at));
+  EXPECT_EQ(study["state"], "succeeded") << study.dump();
+  EXPECT_EQ(study["attempts"], 2) << study.dump();
+  EXPECT_TRUE(study["worker"].is_string() && second.owns(study["worker"].get<std::string>())) << study.dump();
+  const Json all = http.get(url + "/evaluations").json();
+  const Json& items = all["items"];
+  ASSERT_TRUE(items.is_array()) << all.dump();
+  EXPECT_EQ(study["evaluations"], items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) EXPECT_EQ(items[i]["index"], i);
+  // What was recorded before the kill is kept as it was (replayed, not recomputed).
+  ASSERT_GE(items.size(), early["items"].size());
+  for (std::size_t i = 0; i < early["items"].size(); ++i) EXPECT_EQ(items[i], early["items"][i]) << "evaluation " << i;
+  ASSERT_TRUE(study["result"].is_object()) << study.dump();
+  EXPECT_GE(study["result"]["replayed"].get<std::size_t>(), early["items"].size()) << study["result"].dump();
+  EXPECT_EQ(study["result"]["discarded"], 0) << study["result"].dump();
+
+  // The same evaluations and the same best point as an uninterrupted run.
+  const fs::path file = write("study.json", doc.dump());
+  const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(), file.string()});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const Json expected = Json::parse(read_file(dir_ / "cli.json"));
+  ASSERT_EQ(expected["evaluation_records"].size(), items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"]) << "evaluation " << i;
+  }
+  ASSERT_TRUE(study["best"].is_object()) << study.dump();
+  EXPECT_EQ(study["best"]["index"], expected["best"]["index"]) << study["best"].dump();
+  EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
+  EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
+}
+
+}  // namespace
+}  // namespace floatarm::apitest
