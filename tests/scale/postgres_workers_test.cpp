@@ -113,6 +113,13 @@ TEST_F(PostgresScaleTest, AWorkerKilledWhileItHoldsAPointHasItRedoneOnceAfterIts
   const std::set<int> held = pause_while_holding(victim, id);
   ASSERT_FALSE(held.empty());
   EXPECT_EQ(held.size(), 1u) << "a worker of one thread holds one point at a time";
+  // GET /workers says so too.
+  const Json listed_stopped = http.get("/api/v1/workers").json();
+  bool listed_holding = false;
+  for (const Json& item : listed_stopped["items"]) {
+    if (item["id"] == victim.id()) listed_holding = item["holds"]["points"] == static_cast<int>(held.size());
+  }
+  EXPECT_TRUE(listed_holding) << victim.id() << " holding " << held.size() << ": " << listed_stopped.dump();
   victim.kill9();
   const auto killed_at = Clock::now();
   // Read again once nothing of it can commit: what the database will take back.
