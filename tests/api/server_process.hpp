@@ -1,6 +1,6 @@
 #pragma once
 // A real `floatarm serve` process for the API tests and the HTTP benchmark:
-// started with posix_spawn on an ephemeral port (`--port 0`) and a database in
+// started with fork and exec on an ephemeral port (`--port 0`) and a database in
 // a temporary folder, its port read from the line it prints on stdout, stopped
 // with SIGTERM (SIGKILL after a timeout) or killed with SIGKILL. Header-only,
 // so bench/api_bench.cpp includes it without a library of its own.
@@ -11,7 +11,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -185,10 +185,13 @@ struct Spawned {
   int stdout_fd = -1;
 };
 
-// posix_spawn of `args` (args[0] is the program), stdin from /dev/null,
-// stdout on a pipe, stderr into `stderr_path`, in this process's environment
-// less FLOATARM_TOKEN (a developer's token must not change what the tests
-// see) plus `extra_env`. Throws when the program cannot be started.
+// Starts `args` (args[0] is the program) with stdin from /dev/null, stdout on
+// a pipe, stderr into `stderr_path`, in this process's environment less
+// FLOATARM_TOKEN (a developer's token must not change what the tests see)
+// plus `extra_env`. The child gets SIGKILL when this process dies (Linux's
+// parent-death signal), so a test killed without its destructors running (a
+// crash, ctest's timeout) leaves no server or worker behind. Throws when the
+// program cannot be started.
 inline Spawned spawn_floatarm(std::vector<std::string> args,
                               const std::map<std::string, std::string>& extra_env,
                               const fs::path& stderr_path) {
@@ -207,24 +210,60 @@ inline Spawned spawn_floatarm(std::vector<std::string> args,
   std::vector<char*> envp;
   for (std::string& e : env_text) envp.push_back(e.data());
   envp.push_back(nullptr);
+  const std::string stderr_file = stderr_path.string();
 
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  pid_t pid = -1;
-  const int rc = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(fds[1]);
-  if (rc != 0) {
-    ::close(fds[0]);
-    throw std::runtime_error("posix_spawn " + args[0] + ": " + std::strerror(rc));
+  int out[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  int report[2];  // the child's errno when it cannot exec; closed by a successful exec
+  if (::pipe2(report, O_CLOEXEC) != 0) {
+    ::close(out[0]);
+    ::close(out[1]);
+    throw std::runtime_error("pipe2 failed");
   }
-  return Spawned{pid, fds[0]};
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Only async-signal-safe calls until exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    int error = 0;
+    if (::getppid() != parent) ::_exit(127);  // the parent died before the prctl
+    // Sources above 2 first, so none is overwritten by another's dup2.
+    const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    const int err = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int sources[3] = {in < 0 ? -1 : ::fcntl(in, F_DUPFD_CLOEXEC, 10),
+                            ::fcntl(out[1], F_DUPFD_CLOEXEC, 10),
+                            err < 0 ? -1 : ::fcntl(err, F_DUPFD_CLOEXEC, 10)};
+    for (int target = 0; target < 3 && error == 0; ++target) {
+      if (sources[target] < 0 || ::dup2(sources[target], target) < 0) error = errno != 0 ? errno : EBADF;
+    }
+    if (error == 0) {
+      ::execve(argv[0], argv.data(), envp.data());
+      error = errno;
+    }
+    [[maybe_unused]] const ssize_t written = ::write(report[1], &error, sizeof error);
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  ::close(report[1]);
+  if (pid < 0) {
+    const int error = errno;
+    ::close(out[0]);
+    ::close(report[0]);
+    throw std::runtime_error("fork: " + std::string(std::strerror(error)));
+  }
+  int error = 0;
+  ssize_t got = 0;
+  do {
+    got = ::read(report[0], &error, sizeof error);
+  } while (got < 0 && errno == EINTR);
+  ::close(report[0]);
+  if (got == static_cast<ssize_t>(sizeof error)) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ::close(out[0]);
+    throw std::runtime_error("cannot start " + args[0] + " (stderr " + stderr_file + "): " + std::strerror(error));
+  }
+  return Spawned{pid, out[0]};
 }
 
 // `floatarm serve --db <db> --port 0 --workers N --lease-s S [extra]`, its stdout on a

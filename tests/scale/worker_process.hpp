@@ -1,6 +1,6 @@
 #pragma once
 // A real `floatarm worker` process beside ServerProcess (tests/api/
-// server_process.hpp): started with spawn_floatarm on a store given as a file
+// server_process.hpp): started with spawn_floatarm (tests/api/server_process.hpp) on a store given as a file
 // or a URI, ready once it printed `floatarm: worker <id> with N threads on
 // <store> (<backend>)`, stopped with SIGTERM (SIGKILL after a timeout),
 // killed with SIGKILL, or paused with SIGSTOP and resumed with SIGCONT. The
