@@ -190,8 +190,10 @@ struct Spawned {
 // FLOATARM_TOKEN (a developer's token must not change what the tests see)
 // plus `extra_env`. The child gets SIGKILL when this process dies (Linux's
 // parent-death signal), so a test killed without its destructors running (a
-// crash, ctest's timeout) leaves no server or worker behind. Throws when the
-// program cannot be started.
+// crash, ctest's timeout) leaves no server or worker behind. The signal comes
+// when the *thread* that started the child ends: start processes from the
+// test's main thread (or one that outlives them). Throws when the program
+// cannot be started.
 inline Spawned spawn_floatarm(std::vector<std::string> args,
                               const std::map<std::string, std::string>& extra_env,
                               const fs::path& stderr_path) {

@@ -385,5 +385,73 @@ TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSame
   EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
 }
 
+TEST_F(PostgresScaleTest, AFrontEndAndFourWorkersStartedAtOnceOnAnEmptyDatabaseAllComeUp) {
+  // Each process migrates the empty database as it opens it: they race.
+  std::vector<WorkerProcess*> launched;
+  for (int i = 0; i < 4; ++i) launched.push_back(&launch_worker(uri_));
+  ServerProcess& front = start_front(uri_);
+  for (WorkerProcess* worker : launched) ASSERT_NO_THROW(worker->wait_ready());
+  Api http = front.api();
+  const std::string url = submit_sweep(http, small_sweep(), kSmallPoints);
+  ASSERT_FALSE(url.empty());
+  auto [sweep, final] = wait_for_state(http, url, 60s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kSmallPoints) << sweep.dump();
+  const FinishedSweep finished = read_finished(http, url, kSmallPoints);
+  for (int i = 0; i < kSmallPoints; ++i) {
+    EXPECT_EQ(finished.attempts[static_cast<std::size_t>(i)], 1) << finished.items[static_cast<std::size_t>(i)].dump();
+  }
+  const Json listed = http.get("/api/v1/workers").json();
+  int running_workers = 0;
+  for (const Json& item : listed["items"]) {
+    if (item["role"] == "worker" && item["status"] == "running") ++running_workers;
+  }
+  EXPECT_EQ(running_workers, 4) << listed.dump();
+}
+
+TEST_F(PostgresScaleTest, AWorkerStoppedWithSigtermGivesItsPointBackWithoutCountingTheAttempt) {
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 3; ++i) start_worker(uri_);
+  Api http = front.api();
+  const std::string url = submit_sweep(http, scale_sweep(), kScalePoints);
+  ASSERT_FALSE(url.empty());
+  const long long id = id_from_url(url);
+  wait_until_done(http, url, kScalePoints / 20);
+  ASSERT_FALSE(HasFailure());
+
+  WorkerProcess& leaving = *workers_[0];
+  const std::set<int> held = pause_while_holding(leaving, id);
+  ASSERT_EQ(held.size(), 1u);
+  const int point = *held.begin();
+  const auto t0 = Clock::now();
+  const int status = leaving.stop();  // SIGTERM, then SIGCONT
+  EXPECT_TRUE(ServerProcess::exited_with(status, 0))
+      << ServerProcess::describe_status(status) << "; stderr: " << leaving.stderr_text();
+  report_timing("SIGTERM to the worker's exit", seconds_since(t0));
+  EXPECT_LT(seconds_since(t0), 5.0);
+  // It ran to its end or was given back at once (not after a lease) and
+  // redone; either way its attempt counts once.
+  auto [row, done] = poll_until([&] { return point_row(id, point); },
+                                [](const std::string& r) { return r.rfind("succeeded ", 0) == 0; }, 30s, 10ms);
+  EXPECT_EQ(row.rfind("succeeded 1 ", 0), 0u) << "point " << point << ": " << row;
+  const Json listed = http.get("/api/v1/workers").json();
+  for (const Json& item : listed["items"]) {
+    if (item["id"] == leaving.id()) {
+      EXPECT_EQ(item["status"], "stopped") << item.dump();
+    }
+  }
+
+  auto [sweep, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << sweep.dump();
+  EXPECT_EQ(count_of(sweep, "succeeded"), kScalePoints) << sweep.dump();
+  EXPECT_EQ(counted_of(sweep), kScalePoints) << sweep.dump();
+  const FinishedSweep finished = read_finished(http, url, kScalePoints);
+  FailureBudget budget(5);
+  for (int i = 0; i < kScalePoints; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (finished.attempts[k] != 1 && budget.take()) ADD_FAILURE() << finished.items[k].dump();
+  }
+}
+
 }  // namespace
 }  // namespace floatarm::apitest

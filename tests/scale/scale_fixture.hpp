@@ -34,6 +34,14 @@ inline Json scale_sweep() {
 }
 constexpr int kScalePoints = 2000;
 
+// The first mass ratio of scale_sweep() only: 400 points.
+inline Json small_sweep() {
+  Json doc = scale_sweep();
+  doc["axes"]["mass_ratios"] = {3};
+  return doc;
+}
+constexpr int kSmallPoints = 400;
+
 // What a finished sweep's results say, point by point.
 struct FinishedSweep {
   std::vector<Json> items;       // in index order
@@ -129,6 +137,14 @@ class ScaleTest : public ApiTest {
     const std::string name = "worker" + std::to_string(workers_.size() + 1);
     workers_.push_back(std::make_unique<WorkerProcess>(kCli, db, dir_.path(), name, options));
     workers_.back()->start();
+    return *workers_.back();
+  }
+
+  // The same, launched only: wait_ready() on it later, so several start at once.
+  WorkerProcess& launch_worker(const std::string& db, WorkerOptions options = {}) {
+    const std::string name = "worker" + std::to_string(workers_.size() + 1);
+    workers_.push_back(std::make_unique<WorkerProcess>(kCli, db, dir_.path(), name, options));
+    workers_.back()->launch();
     return *workers_.back();
   }
 

@@ -44,11 +44,18 @@ class WorkerProcess {
   ~WorkerProcess() {
     if (pid_ > 0) kill9();
     join_drain();
+    if (stdout_fd_ >= 0) ::close(stdout_fd_);
   }
 
   // Starts the process and returns once it printed its ready line; throws
   // with its stderr when it exits first or says nothing within the timeout.
   void start() {
+    launch();
+    wait_ready();
+  }
+
+  // The two halves of start(), so that several processes start at once.
+  void launch() {
     if (pid_ > 0) throw std::runtime_error("worker already running");
     join_drain();
     ++starts_;
@@ -58,9 +65,17 @@ class WorkerProcess {
     args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
     const Spawned spawned = spawn_floatarm(std::move(args), options_.extra_env, stderr_path_);
     pid_ = spawned.pid;
+    stdout_fd_ = spawned.stdout_fd;
     exit_status_.reset();
     stopped_ = false;
+    id_.clear();
+    ready_line_.clear();
+  }
 
+  void wait_ready() {
+    if (stdout_fd_ < 0) throw std::runtime_error("worker " + name_ + " not launched");
+    const int fd = stdout_fd_;
+    stdout_fd_ = -1;
     const std::string marker = "floatarm: worker ";
     std::string out;
     const auto deadline = Clock::now() + options_.start_timeout;
@@ -76,22 +91,22 @@ class WorkerProcess {
       const auto left =
           std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
       if (left <= 0 || !alive()) {
-        ::close(spawned.stdout_fd);
+        ::close(fd);
         const std::string why = left <= 0 ? "said nothing within the timeout"
                                           : "exited (" + ServerProcess::describe_status(*exit_status_) + ")";
         kill9();
         throw std::runtime_error("worker " + name_ + " " + why + "; stdout: " + out +
                                  "; stderr: " + stderr_text());
       }
-      pollfd p{spawned.stdout_fd, POLLIN, 0};
+      pollfd p{fd, POLLIN, 0};
       if (::poll(&p, 1, static_cast<int>(std::min<long long>(left, 200))) > 0) {
         char buffer[4096];
-        const ssize_t n = ::read(spawned.stdout_fd, buffer, sizeof buffer);
+        const ssize_t n = ::read(fd, buffer, sizeof buffer);
         if (n > 0) out.append(buffer, static_cast<std::size_t>(n));
         if (n == 0) wait_exit(5000ms);  // stdout closed: it is going away
       }
     }
-    drain_ = std::thread([fd = spawned.stdout_fd] {
+    drain_ = std::thread([fd] {
       char buffer[4096];
       while (::read(fd, buffer, sizeof buffer) > 0) {
       }
@@ -191,6 +206,7 @@ class WorkerProcess {
   WorkerOptions options_;
   fs::path stderr_path_;
   pid_t pid_ = -1;
+  int stdout_fd_ = -1;  // launched, not yet ready
   std::optional<int> exit_status_;
   bool stopped_ = false;
   bool stop_timed_out_ = false;
