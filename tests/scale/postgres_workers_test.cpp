@@ -192,25 +192,42 @@ TEST_F(PostgresScaleTest, AWorkerStoppedPastItsLeaseHasItsLateResultRefused) {
   const std::string replacement = row.substr(std::strlen("succeeded 2 "));
   EXPECT_FALSE(sleeper.owns(replacement)) << row;
   std::this_thread::sleep_until(stopped_at + 3s);
-  const Json before_resume = http.get(url).json();
-  ASSERT_LT(done_of(before_resume), kScalePoints) << "the sweep finished while the worker was stopped";
+  // On an idle machine the three others may finish the sweep meanwhile: the
+  // late result must be refused all the same, but there is nothing more to claim.
+  const bool finished_meanwhile = done_of(http.get(url).json()) == kScalePoints;
+  if (finished_meanwhile) std::printf("[     note ] the sweep finished while the worker was stopped\n");
 
   // SIGCONT: it finishes its run (or sees the lease lost) and its result is
-  // refused; then it goes on claiming points. Its next claim comes after the
-  // late finish (one thread), so a point claimed after the resume means the
-  // late finish was tried.
+  // refused; then it goes on. Its heartbeat comes back ("silent" becomes
+  // "running" in GET /workers), and its next claim comes after the late
+  // finish (one thread), so a point claimed after the resume means the late
+  // finish was tried.
   const int claimed_before = std::stoi(query("SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " +
                                              std::to_string(id) + " AND " + owned));
   const auto resumed_at = Clock::now();
   sleeper.resume();
-  auto [claimed_after, went_on] = poll_until(
-      [&] {
-        return std::stoi(query("SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " + std::to_string(id) +
-                               " AND " + owned));
+  auto [listed, beating] = poll_until(
+      [&] { return http.get("/api/v1/workers").json(); },
+      [&](const Json& l) {
+        for (const Json& item : l["items"]) {
+          if (item["id"] == sleeper.id()) return item["status"] == "running";
+        }
+        return false;
       },
-      [&](int n) { return n > claimed_before; }, 20s, 10ms);
-  EXPECT_TRUE(went_on) << "the resumed worker claimed nothing more; stderr: " << sleeper.stderr_text();
-  report_timing("SIGCONT to the resumed worker's next claim", seconds_since(resumed_at));
+      10s, 20ms);
+  EXPECT_TRUE(beating) << "the resumed worker's heartbeat did not come back: " << listed.dump();
+  if (finished_meanwhile) {
+    std::this_thread::sleep_for(1s);  // time for the late result to arrive
+  } else {
+    auto [claimed_after, went_on] = poll_until(
+        [&] {
+          return std::stoi(query("SELECT COUNT(*) FROM sweep_points WHERE sweep_id = " + std::to_string(id) +
+                                 " AND " + owned));
+        },
+        [&](int n) { return n > claimed_before; }, 20s, 10ms);
+    EXPECT_TRUE(went_on) << "the resumed worker claimed nothing more; stderr: " << sleeper.stderr_text();
+    report_timing("SIGCONT to the resumed worker's next claim", seconds_since(resumed_at));
+  }
   EXPECT_EQ(point_row(id, point), row) << "the late result changed the point";
 
   auto [sweep, final] = wait_for_state(http, url, 120s);
