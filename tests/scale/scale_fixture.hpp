@@ -185,6 +185,30 @@ class ScaleTest : public ApiTest {
     return out;
   }
 
+  // Stops `worker` (SIGSTOP) at a moment it holds a point, without a race:
+  // stopped, the points it holds are read (`held_now`, from the store); if
+  // none, it is resumed and stopped again a few milliseconds later. Returns
+  // the points it holds with the worker still stopped; empty (and resumed)
+  // when no stop in 20 s found one.
+  std::set<int> pause_while_holding(WorkerProcess& worker, const std::function<std::set<int>()>& held_now) {
+    const auto deadline = Clock::now() + 20s;
+    while (Clock::now() < deadline) {
+      if (!worker.pause()) {
+        ADD_FAILURE() << "worker " << worker.name() << " did not stop; stderr: " << worker.stderr_text();
+        return {};
+      }
+      // A statement the worker sent just before the stop may still be running
+      // in the database server: a short wait lets it commit before the read.
+      std::this_thread::sleep_for(20ms);
+      std::set<int> held = held_now();
+      if (!held.empty()) return held;
+      worker.resume();
+      std::this_thread::sleep_for(3ms);
+    }
+    ADD_FAILURE() << "worker " << worker.name() << " held no point at any stop in 20 s";
+    return {};
+  }
+
   std::vector<std::unique_ptr<ServerProcess>> servers_;
   std::vector<std::unique_ptr<WorkerProcess>> workers_;
 };
@@ -247,28 +271,10 @@ class PostgresScaleTest : public ScaleTest {
                            " AND state = 'succeeded'"));
   }
 
-  // Stops `worker` (SIGSTOP) at a moment it holds a point of the sweep, without
-  // a race: stopped, its running points are read from the database; if none,
-  // it is resumed and stopped again a few milliseconds later. Returns the points
-  // it holds with the worker still stopped; empty (and resumed) when no stop in
-  // 20 s found one.
+  using ScaleTest::pause_while_holding;
+  // ... with the points it holds read from the database.
   std::set<int> pause_while_holding(WorkerProcess& worker, long long sweep_id) {
-    const auto deadline = Clock::now() + 20s;
-    while (Clock::now() < deadline) {
-      if (!worker.pause()) {
-        ADD_FAILURE() << "worker " << worker.name() << " did not stop; stderr: " << worker.stderr_text();
-        return {};
-      }
-      // A statement the worker sent just before the stop may still be running
-      // in the server: a short wait lets it commit before the read.
-      std::this_thread::sleep_for(20ms);
-      std::set<int> held = running_under(sweep_id, worker);
-      if (!held.empty()) return held;
-      worker.resume();
-      std::this_thread::sleep_for(3ms);
-    }
-    ADD_FAILURE() << "worker " << worker.name() << " held no point at any stop in 20 s";
-    return {};
+    return pause_while_holding(worker, [&] { return running_under(sweep_id, worker); });
   }
 
   PostgresServer* pg_ = nullptr;  // the shared server
