@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "api_fixture.hpp"
+#include "sweep_results.hpp"
 
 namespace floatarm::apitest {
 namespace {
@@ -30,27 +31,6 @@ Json durable_sweep() {
 // What the server's 2 workers hold at most: a claimed batch of points each
 // (--claim-batch, default 4), running one by one.
 constexpr int kHeldAtMost = 2 * 4;
-
-int count_of(Json& sweep, const char* state) { return sweep["counts"][state].get<int>(); }
-
-int done_of(Json& sweep) {
-  return count_of(sweep, "succeeded") + count_of(sweep, "failed") + count_of(sweep, "cancelled");
-}
-
-// Every result of a sweep, page by page (100 a page).
-std::vector<Json> all_results(Api& http, const std::string& url, int total) {
-  std::vector<Json> items;
-  for (int offset = 0; offset < total + 100; offset += 100) {
-    const Reply page = http.get(url + "/results?limit=100&offset=" + std::to_string(offset));
-    EXPECT_EQ(page.status, 200) << page.describe();
-    if (page.status != 200) break;
-    Json p = page.json();
-    EXPECT_EQ(p["total"], total);
-    for (Json& item : p["items"]) items.push_back(item);
-    if (p["items"].empty()) break;
-  }
-  return items;
-}
 
 // The points of sweep `sweep_id` that the database says are running, read
 // on a connection of its own (the server may be stopped). Empty on error.

@@ -1,6 +1,6 @@
 #pragma once
 // A real `floatarm serve` process for the API tests and the HTTP benchmark:
-// started with posix_spawn on an ephemeral port (`--port 0`) and a database in
+// started with fork and exec on an ephemeral port (`--port 0`) and a database in
 // a temporary folder, its port read from the line it prints on stdout, stopped
 // with SIGTERM (SIGKILL after a timeout) or killed with SIGKILL. Header-only,
 // so bench/api_bench.cpp includes it without a library of its own.
@@ -11,7 +11,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -174,7 +174,99 @@ struct ServerOptions {
   std::vector<std::string> extra_args;               // e.g. {"--token", "t"}
   std::map<std::string, std::string> extra_env;      // added to the environment
   std::chrono::milliseconds start_timeout = 20000ms;
+  // Where the stderr files go; empty = the database file's folder. Needed
+  // when `db` is a URI (postgresql://...), which has no folder.
+  fs::path log_dir;
 };
+
+// A process started by spawn_floatarm: its pid and the read end of its stdout.
+struct Spawned {
+  pid_t pid = -1;
+  int stdout_fd = -1;
+};
+
+// Starts `args` (args[0] is the program) with stdin from /dev/null, stdout on
+// a pipe, stderr into `stderr_path`, in this process's environment less
+// FLOATARM_TOKEN (a developer's token must not change what the tests see)
+// plus `extra_env`. The child gets SIGKILL when this process dies (Linux's
+// parent-death signal), so a test killed without its destructors running (a
+// crash, ctest's timeout) leaves no server or worker behind. The signal comes
+// when the *thread* that started the child ends: start processes from the
+// test's main thread (or one that outlives them). Throws when the program
+// cannot be started.
+inline Spawned spawn_floatarm(std::vector<std::string> args,
+                              const std::map<std::string, std::string>& extra_env,
+                              const fs::path& stderr_path) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const std::string key = entry.substr(0, entry.find('='));
+    if (key == "FLOATARM_TOKEN" || extra_env.count(key) != 0) continue;
+    env_text.push_back(entry);
+  }
+  for (const auto& [key, value] : extra_env) env_text.push_back(key + "=" + value);
+  std::vector<char*> envp;
+  for (std::string& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const std::string stderr_file = stderr_path.string();
+
+  int out[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  int report[2];  // the child's errno when it cannot exec; closed by a successful exec
+  if (::pipe2(report, O_CLOEXEC) != 0) {
+    ::close(out[0]);
+    ::close(out[1]);
+    throw std::runtime_error("pipe2 failed");
+  }
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    // Only async-signal-safe calls until exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    int error = 0;
+    if (::getppid() != parent) ::_exit(127);  // the parent died before the prctl
+    // Sources above 2 first, so none is overwritten by another's dup2.
+    const int in = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    const int err = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int sources[3] = {in < 0 ? -1 : ::fcntl(in, F_DUPFD_CLOEXEC, 10),
+                            ::fcntl(out[1], F_DUPFD_CLOEXEC, 10),
+                            err < 0 ? -1 : ::fcntl(err, F_DUPFD_CLOEXEC, 10)};
+    for (int target = 0; target < 3 && error == 0; ++target) {
+      if (sources[target] < 0 || ::dup2(sources[target], target) < 0) error = errno != 0 ? errno : EBADF;
+    }
+    if (error == 0) {
+      ::execve(argv[0], argv.data(), envp.data());
+      error = errno;
+    }
+    [[maybe_unused]] const ssize_t written = ::write(report[1], &error, sizeof error);
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  ::close(report[1]);
+  if (pid < 0) {
+    const int error = errno;
+    ::close(out[0]);
+    ::close(report[0]);
+    throw std::runtime_error("fork: " + std::string(std::strerror(error)));
+  }
+  int error = 0;
+  ssize_t got = 0;
+  do {
+    got = ::read(report[0], &error, sizeof error);
+  } while (got < 0 && errno == EINTR);
+  ::close(report[0]);
+  if (got == static_cast<ssize_t>(sizeof error)) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ::close(out[0]);
+    throw std::runtime_error("cannot start " + args[0] + " (stderr " + stderr_file + "): " + std::strerror(error));
+  }
+  return Spawned{pid, out[0]};
+}
 
 // `floatarm serve --db <db> --port 0 --workers N --lease-s S [extra]`, its stdout on a
 // pipe (drained by a thread after the port line, so the server never blocks
@@ -196,47 +288,16 @@ class ServerProcess {
     if (pid_ > 0) throw std::runtime_error("server already running");
     join_drain();
     ++starts_;
-    stderr_path_ = db_.parent_path() / ("server-stderr-" + std::to_string(starts_) + ".txt");
+    const fs::path logs = options_.log_dir.empty() ? db_.parent_path() : options_.log_dir;
+    stderr_path_ = logs / ("server-stderr-" + std::to_string(starts_) + ".txt");
 
     std::vector<std::string> args = {cli_.string(), "serve", "--db", db_.string(), "--port", "0",
                                      "--workers", std::to_string(options_.workers), "--lease-s",
                                      options_.lease_s};
     args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
-    // The environment without FLOATARM_TOKEN (a developer's token must not
-    // change what the tests see), plus the test's own variables.
-    std::vector<std::string> env_text;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string entry(*e);
-      const std::string key = entry.substr(0, entry.find('='));
-      if (key == "FLOATARM_TOKEN" || options_.extra_env.count(key) != 0) continue;
-      env_text.push_back(entry);
-    }
-    for (const auto& [key, value] : options_.extra_env) env_text.push_back(key + "=" + value);
-    std::vector<char*> envp;
-    for (std::string& e : env_text) envp.push_back(e.data());
-    envp.push_back(nullptr);
-
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    pid_t pid = -1;
-    const int rc = ::posix_spawn(&pid, cli_.c_str(), &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(fds[1]);
-    if (rc != 0) {
-      ::close(fds[0]);
-      throw std::runtime_error("posix_spawn " + cli_.string() + ": " + std::strerror(rc));
-    }
-    pid_ = pid;
+    const Spawned spawned = spawn_floatarm(std::move(args), options_.extra_env, stderr_path_);
+    const int stdout_fd = spawned.stdout_fd;
+    pid_ = spawned.pid;
     exit_status_.reset();
 
     // Read stdout until the line `floatarm: listening on http://HOST:PORT`.
@@ -248,21 +309,21 @@ class ServerProcess {
       const auto left =
           std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
       if (left <= 0) {
-        ::close(fds[0]);
+        ::close(stdout_fd);
         kill9();
         throw std::runtime_error("the server printed no port within " +
                                  std::to_string(options_.start_timeout.count()) +
                                  " ms; stdout: " + out + "; stderr: " + stderr_text());
       }
-      pollfd p{fds[0], POLLIN, 0};
+      pollfd p{stdout_fd, POLLIN, 0};
       const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 200)));
       if (ready > 0) {
         char buffer[4096];
-        const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+        const ssize_t n = ::read(stdout_fd, buffer, sizeof buffer);
         if (n > 0) {
           out.append(buffer, static_cast<std::size_t>(n));
         } else if (n == 0) {  // stdout closed: the server is going away
-          ::close(fds[0]);
+          ::close(stdout_fd);
           const int status = wait_exit(5000ms);
           throw std::runtime_error("the server closed stdout before printing its port (" +
                                    describe_status(status) + "); stdout: " + out +
@@ -278,22 +339,21 @@ class ServerProcess {
           host_ = address.substr(0, colon);
           port_ = std::atoi(address.c_str() + colon + 1);
           if (port_ <= 0) {
-            ::close(fds[0]);
+            ::close(stdout_fd);
             kill9();
             throw std::runtime_error("cannot read a port from: " + out);
           }
         }
       }
       if (port_ == 0 && !alive()) {
-        ::close(fds[0]);
+        ::close(stdout_fd);
         throw std::runtime_error("the server exited before printing its port (" +
                                  describe_status(*exit_status_) + "); stdout: " + out +
                                  "; stderr: " + stderr_text());
       }
     }
     startup_stdout_ = out;
-    const int read_fd = fds[0];
-    drain_ = std::thread([read_fd] {
+    drain_ = std::thread([read_fd = stdout_fd] {
       char buffer[4096];
       while (::read(read_fd, buffer, sizeof buffer) > 0) {
       }
