@@ -112,7 +112,7 @@ TEST_F(PostgresScaleTest, AWorkerKilledWhileItHoldsAPointHasItRedoneOnceAfterIts
   WorkerProcess& victim = *workers_[1];
   const std::set<int> held = pause_while_holding(victim, id);
   ASSERT_FALSE(held.empty());
-  EXPECT_EQ(held.size(), 1u) << "a worker of one thread holds one point at a time";
+  EXPECT_LE(held.size(), kClaimBatch) << "a worker of one thread holds one batch of points at a time";
   // GET /workers says so too.
   const Json listed_stopped = http.get("/api/v1/workers").json();
   bool listed_holding = false;
@@ -179,7 +179,8 @@ TEST_F(PostgresScaleTest, AWorkerStoppedPastItsLeaseHasItsLateResultRefused) {
 
   WorkerProcess& sleeper = *workers_[2];
   const std::set<int> held = pause_while_holding(sleeper, id);
-  ASSERT_EQ(held.size(), 1u);
+  ASSERT_FALSE(held.empty());
+  ASSERT_LE(held.size(), kClaimBatch) << "a worker of one thread holds one batch of points at a time";
   const auto stopped_at = Clock::now();
   const int point = *held.begin();
   const std::string owned = "starts_with(worker, " + sql_quoted(sleeper.id() + "#") + ")";
@@ -242,7 +243,9 @@ TEST_F(PostgresScaleTest, AWorkerStoppedPastItsLeaseHasItsLateResultRefused) {
   FailureBudget budget(5);
   for (int i = 0; i < kScalePoints; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    if (i != point && finished.attempts[k] != 1 && budget.take()) ADD_FAILURE() << finished.items[k].dump();
+    // Every point of its batch was taken back and redone; the rest ran once.
+    const int expected = held.count(i) != 0 ? 2 : 1;
+    if (finished.attempts[k] != expected && budget.take()) ADD_FAILURE() << finished.items[k].dump();
   }
   EXPECT_TRUE(sleeper.alive()) << "the resumed worker went on; stderr: " << sleeper.stderr_text();
 }
@@ -325,8 +328,8 @@ TEST_F(PostgresScaleTest, TheDatabaseCrashedAndRestartedMidSweepLosesAndDuplicat
     if (finished.attempts[k] == 2) ++retried;
     if ((finished.attempts[k] < 1 || finished.attempts[k] > 2) && budget.take()) ADD_FAILURE() << finished.items[k].dump();
   }
-  // Only a point held at the crash can have had its lease pass: one per worker thread.
-  EXPECT_LE(retried, kWorkers) << "points claimed twice";
+  // Only a point held at the crash can have had its lease pass: one batch per worker thread.
+  EXPECT_LE(retried, kWorkers * static_cast<int>(kClaimBatch)) << "points claimed twice";
   std::printf("[   points ] redone after the outage: %d\n", retried);
 
   // Every worker process is back (heartbeats again).
@@ -438,7 +441,8 @@ TEST_F(PostgresScaleTest, AWorkerStoppedWithSigtermGivesItsPointBackWithoutCount
 
   WorkerProcess& leaving = *workers_[0];
   const std::set<int> held = pause_while_holding(leaving, id);
-  ASSERT_EQ(held.size(), 1u);
+  ASSERT_FALSE(held.empty());
+  ASSERT_LE(held.size(), kClaimBatch) << "a worker of one thread holds one batch of points at a time";
   const int point = *held.begin();
   const auto t0 = Clock::now();
   const int status = leaving.stop();  // SIGTERM, then SIGCONT

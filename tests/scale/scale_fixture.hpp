@@ -17,6 +17,12 @@
 
 namespace floatarm::apitest {
 
+// The points one worker thread claims at once while a sweep has many queued
+// (floatarm worker --claim-batch, default 4): what a killed or stopped worker
+// of one thread can hold.
+inline constexpr std::size_t kClaimBatch = 4;
+
+
 using floatarm::testing::PostgresServer;
 using floatarm::testing::TestDatabase;
 

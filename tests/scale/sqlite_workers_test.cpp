@@ -66,7 +66,8 @@ TEST_F(ScaleTest, AWorkerKilledOnTheSqliteFileHasItsPointRedoneOnceAfterItsLease
     return held;
   };
   const std::set<int> held = pause_while_holding(victim, running_under_victim);
-  ASSERT_EQ(held.size(), 1u);
+  ASSERT_FALSE(held.empty());
+  ASSERT_LE(held.size(), kClaimBatch) << "a worker of one thread holds one batch of points at a time";
   victim.kill9();
   std::this_thread::sleep_for(100ms);
   EXPECT_EQ(running_under_victim(), held) << "read while it was stopped, and after the kill";
