@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <exception>
 
 #include "floatarm/server/service/job_runner.hpp"
@@ -42,6 +43,13 @@ unsigned max_running_studies(unsigned workers) { return workers >= 2 ? workers -
 void lower_worker_priority() {
   constexpr int kWorkerNice = 10;
   setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), kWorkerNice);
+}
+
+// A result the store refused (fenced out: the lease had passed and another
+// claim holds the unit now), said so an operator sees a worker that stalls.
+void refused(const std::string& worker, const char* kind, std::int64_t id) {
+  std::fprintf(stderr, "floatarm: %s: the result of %s %lld refused: its lease had passed and it was taken back\n",
+               worker.c_str(), kind, static_cast<long long>(id));
 }
 
 }  // namespace
@@ -292,7 +300,7 @@ void WorkerPool::run_job(const store::JobRow& job) {
     store_.release_job(job.id, claim);  // cancelled if asked, else queued again
     return;
   }
-  store_.finish_job(job.id, claim, run.outcome);
+  if (!store_.finish_job(job.id, claim, run.outcome)) refused(claim.worker, "job", job.id);
 }
 
 void WorkerPool::run_points(std::int64_t sweep_id, const std::vector<store::PointRow>& points,
@@ -343,7 +351,18 @@ void WorkerPool::run_points(std::int64_t sweep_id, const std::vector<store::Poin
     outcomes.push_back(std::move(outcome));
   }
   // One transaction for the batch's results.
-  if (!outcomes.empty()) store_.finish_points(sweep_id, worker, outcomes);
+  if (outcomes.empty()) return;
+  const std::uint64_t written = store_.finish_points(sweep_id, worker, outcomes);
+  if (written < outcomes.size()) {
+    // Fenced out (store.hpp): their leases passed while this process was
+    // paused or away, and another claim holds them now. Said once per batch,
+    // so an operator can see a worker that stalls past its lease.
+    std::fprintf(stderr,
+                 "floatarm: %s: %zu of %zu results of sweep %lld refused: their leases had passed "
+                 "and the points were taken back\n",
+                 worker.c_str(), outcomes.size() - static_cast<std::size_t>(written), outcomes.size(),
+                 static_cast<long long>(sweep_id));
+  }
 }
 
 void WorkerPool::run_study(const store::StudyRow& study) {
@@ -361,7 +380,7 @@ void WorkerPool::run_study(const store::StudyRow& study) {
     store_.release_study(study.id, claim);
     return;
   }
-  store_.finish_study(study.id, claim, run.outcome);
+  if (!store_.finish_study(study.id, claim, run.outcome)) refused(claim.worker, "study", study.id);
 }
 
 }  // namespace floatarm::server::service
