@@ -102,19 +102,7 @@ int run(const ParsedArguments& args) {
   http::ApiServer api(service, options);
   const int port = api.bind();
   const store::RecoveryReport recovered = service.start();
-  if (recovered.jobs_requeued + recovered.points_requeued + recovered.studies_requeued +
-          recovered.jobs_abandoned + recovered.points_abandoned + recovered.studies_abandoned >
-      0) {
-    std::fprintf(stderr,
-                 "floatarm: leases that had passed: requeued %llu jobs, %llu points, %llu studies; "
-                 "failed %llu jobs, %llu points, %llu studies\n",
-                 static_cast<unsigned long long>(recovered.jobs_requeued),
-                 static_cast<unsigned long long>(recovered.points_requeued),
-                 static_cast<unsigned long long>(recovered.studies_requeued),
-                 static_cast<unsigned long long>(recovered.jobs_abandoned),
-                 static_cast<unsigned long long>(recovered.points_abandoned),
-                 static_cast<unsigned long long>(recovered.studies_abandoned));
-  }
+  report_expired_leases(recovered);
   std::fprintf(stderr, "floatarm: store %s (%s), process %s, %u workers%s, dashboard %s\n",
                store->location().c_str(), store->backend().c_str(), service.process().id.c_str(),
                service.process().threads, options.token.empty() ? "" : ", bearer token required for POST",

@@ -3,6 +3,7 @@
 #include <pthread.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "errors.hpp"
@@ -59,6 +60,23 @@ std::unique_ptr<store::Store> open_store_from(const ParsedArguments& args) {
   } catch (const std::invalid_argument& refused) {
     throw UsageError(refused.what());
   }
+}
+
+void report_expired_leases(const store::RecoveryReport& expired) {
+  if (expired.jobs_requeued + expired.points_requeued + expired.studies_requeued + expired.jobs_abandoned +
+          expired.points_abandoned + expired.studies_abandoned ==
+      0) {
+    return;
+  }
+  std::fprintf(stderr,
+               "floatarm: leases that had passed: requeued %llu jobs, %llu points, %llu studies; failed "
+               "%llu jobs, %llu points, %llu studies\n",
+               static_cast<unsigned long long>(expired.jobs_requeued),
+               static_cast<unsigned long long>(expired.points_requeued),
+               static_cast<unsigned long long>(expired.studies_requeued),
+               static_cast<unsigned long long>(expired.jobs_abandoned),
+               static_cast<unsigned long long>(expired.points_abandoned),
+               static_cast<unsigned long long>(expired.studies_abandoned));
 }
 
 sigset_t block_stop_signals() {

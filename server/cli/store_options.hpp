@@ -49,6 +49,10 @@ service::ServiceLimits parse_worker_limits(const ParsedArguments& args, std::str
 // cannot open is a std::runtime_error naming the location without its password.
 std::unique_ptr<store::Store> open_store_from(const ParsedArguments& args);
 
+// One line on stderr when starting took back units whose leases had passed
+// (nothing when there were none).
+void report_expired_leases(const store::RecoveryReport& expired);
+
 // SIGINT and SIGTERM are taken by one thread (sigwait), never by a worker in
 // the middle of a write: blocked before any thread starts.
 sigset_t block_stop_signals();

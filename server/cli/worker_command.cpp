@@ -27,19 +27,7 @@ int run(const ParsedArguments& args) {
   const std::unique_ptr<store::Store> store = open_store_from(args);
   service::Service service(*store, limits);
   const store::RecoveryReport expired = service.start("worker");
-  if (expired.jobs_requeued + expired.points_requeued + expired.studies_requeued + expired.jobs_abandoned +
-          expired.points_abandoned + expired.studies_abandoned >
-      0) {
-    std::fprintf(stderr,
-                 "floatarm: leases that had passed: requeued %llu jobs, %llu points, %llu studies; failed "
-                 "%llu jobs, %llu points, %llu studies\n",
-                 static_cast<unsigned long long>(expired.jobs_requeued),
-                 static_cast<unsigned long long>(expired.points_requeued),
-                 static_cast<unsigned long long>(expired.studies_requeued),
-                 static_cast<unsigned long long>(expired.jobs_abandoned),
-                 static_cast<unsigned long long>(expired.points_abandoned),
-                 static_cast<unsigned long long>(expired.studies_abandoned));
-  }
+  report_expired_leases(expired);
   // One line on stdout once it claims: scripts and tests wait for it.
   std::cout << "floatarm: worker " << service.process().id << " with " << service.process().threads
             << " threads on " << store->location() << " (" << store->backend() << ")" << std::endl;
