@@ -31,7 +31,7 @@ constexpr Column kSweeps[] = {
     {"total_points", Type::Integer}, {"created_ms", Type::Integer}, {"started_ms", Type::Integer},
     {"finished_ms", Type::Integer}, {"cancel_requested", Type::Boolean}, {"queued", Type::Integer},
     {"running", Type::Integer},    {"succeeded", Type::Integer},   {"failed", Type::Integer},
-    {"cancelled", Type::Integer},
+    {"cancelled", Type::Integer},  {"study_id", Type::Integer},    {"grid_key", Type::Text},
 };
 constexpr Column kSweepPoints[] = {
     {"sweep_id", Type::Integer},   {"point_index", Type::Integer}, {"mass_ratio", Type::Real},

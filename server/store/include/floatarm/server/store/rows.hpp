@@ -128,6 +128,7 @@ struct SweepRow {
   TimeMs created_ms = 0, started_ms = 0, finished_ms = 0;
   bool cancel_requested = false;
   PointCounts counts;  // consistent with the point rows (same transaction)
+  std::int64_t study_id = 0;  // 0: a user's sweep; else the study whose evaluation grid it runs
 };
 
 struct QueuedSweep {

@@ -156,7 +156,8 @@ class Store {
   virtual std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,
                                       const std::vector<PointOutcome>& outcomes) = 0;
   virtual std::optional<SweepRow> sweep(std::int64_t id) = 0;
-  virtual PageOf<SweepRow> sweeps(std::optional<State> state, Page page) = 0;  // newest first
+  // Newest first: the sweeps users submitted, not the sweeps of studies (study_sweep).
+  virtual PageOf<SweepRow> sweeps(std::optional<State> state, Page page) = 0;
   virtual PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter,
                                   Page page) = 0;  // index order
   // Succeeded and failed points, index order, one at a time (a sweep's
@@ -171,6 +172,20 @@ class Store {
   // requested (the sweep ends when none is left running), else back to queued
   // with this attempt not counted. False unless it is running under `claim`.
   virtual bool release_point(std::int64_t sweep_id, std::uint64_t index, const Claim& claim) = 0;
+
+  // -- a study's evaluation grids, run as sweeps by every worker (issue 13 §4)
+  // The sweep that runs one evaluation grid of study `study_id`, found by
+  // `grid_key` (the caller's digest of `spec_json`) when the study made it
+  // before (a resumed study finds the points already done), else inserted
+  // with its points queued, in one transaction. Such a sweep is a unit of the
+  // queue like any other (any worker claims its points, its leases expire
+  // and its cancel works as a sweep's), but it was admitted with its study:
+  // it is not counted against a queue limit and sweeps() does not list it.
+  // When its study becomes final (finished, cancelled, failed by
+  // expire_leases) its sweeps that are not final are cancelled with it.
+  virtual std::int64_t study_sweep(std::int64_t study_id, const std::string& grid_key,
+                                   const std::string& spec_json,
+                                   const std::vector<NewPoint>& points) = 0;
 
   // -- studies
   virtual Admission admit_study(const std::string& spec_json, std::uint64_t maxeval,
