@@ -51,6 +51,7 @@ SweepRow read_sweep(const sqlite::Statement& s) {
   row.counts.succeeded = s.column_uint64(10);
   row.counts.failed = s.column_uint64(11);
   row.counts.cancelled = s.column_uint64(12);
+  row.study_id = s.column_int64(13);
   return row;
 }
 

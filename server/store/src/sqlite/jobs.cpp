@@ -74,7 +74,10 @@ std::optional<std::string> SqliteStore::job_trajectory(std::int64_t id) {
 
 CancelResult SqliteStore::cancel_job(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  return cancel_unit(*connection, kJobsTable, id);
+  sqlite::Transaction transaction(*connection);
+  const CancelResult result = cancel_unit(*connection, kJobsTable, id);
+  transaction.commit();
+  return result;
 }
 
 bool SqliteStore::release_job(std::int64_t id, const Claim& claim) {

@@ -151,6 +151,7 @@ RecoveryReport SqliteStore::expire_leases(int max_attempts) {
   const Moved studies = expire_units(*connection, kStudiesTable, max_attempts, now);
   report.studies_requeued = studies.requeued;
   report.studies_abandoned = studies.abandoned;
+  if (studies.abandoned > 0) cancel_sweeps_of_stopped_studies(*connection, now);
   for (const auto& [sweep_id, cancel_requested] : sweeps) {
     const Moved points =
         expire_sweep_points(*connection, sweep_id, cancel_requested, max_attempts, now);

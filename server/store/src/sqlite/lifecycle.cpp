@@ -69,7 +69,6 @@ CancelResult cancel_check(sqlite::Connection& connection, const char* table, std
 
 CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table,
                          std::int64_t id) {
-  sqlite::Transaction transaction(connection);
   CancelResult result = cancel_check(connection, table.name, id);
   if (!result.found || result.conflict) return result;
   if (result.state == State::Queued) {
@@ -85,7 +84,6 @@ CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table,
                                       " SET cancel_requested = 1 WHERE id = ?1");
     request->bind(1, id).run();
   }
-  transaction.commit();
   return result;
 }
 

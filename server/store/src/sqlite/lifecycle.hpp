@@ -67,13 +67,16 @@ std::optional<Row> read_by_id(sqlite::Connection& connection, const char* table,
 }
 
 // Newest first, in one read transaction: the page and the total come from
-// the same snapshot. Serves sweeps too (they have id and state).
+// the same snapshot. Serves sweeps too (they have id and state). `scope`, when
+// given, is a condition every listed row meets (never user input).
 template <class Row>
 PageOf<Row> read_page(sqlite::Connection& connection, const char* table, const char* columns,
-                      std::optional<State> state, Page page, ReadRow<Row> read) {
+                      std::optional<State> state, Page page, ReadRow<Row> read,
+                      const char* scope = nullptr) {
   sqlite::Transaction snapshot(connection, sqlite::Transaction::Mode::Deferred);
   PageOf<Row> result;
-  const std::string where = state ? " WHERE state = ?1" : "";
+  std::string where = state ? " WHERE state = ?1" : "";
+  if (scope) where += std::string(state ? " AND " : " WHERE ") + scope;
   {
     auto query = connection.prepare(std::string("SELECT ") + columns + " FROM " + table + where +
                                     " ORDER BY id DESC LIMIT ?2 OFFSET ?3");
@@ -112,7 +115,8 @@ Finished finish_unit(sqlite::Connection& connection, const UnitTable& table, std
 CancelResult cancel_check(sqlite::Connection& connection, const char* table, std::int64_t id);
 
 // Queued -> cancelled at once; running -> cancel_requested, which the worker
-// honours when it finishes; final -> a conflict, nothing changed.
+// honours when it finishes; final -> a conflict, nothing changed. In the
+// caller's transaction.
 CancelResult cancel_unit(sqlite::Connection& connection, const UnitTable& table, std::int64_t id);
 
 // A unit interrupted by a clean shutdown: back to queued with this attempt not

@@ -219,6 +219,15 @@ CREATE TABLE processes (
 ) WITHOUT ROWID;
 )sql";
 
+// Migration 5: a study's evaluation grids as sweeps of their own (store.hpp,
+// study_sweep): each names its study and the study's key for the grid, one
+// sweep per key. A user's sweep has study_id 0, as every older row.
+constexpr std::string_view kStudySweeps = R"sql(
+ALTER TABLE sweeps ADD COLUMN study_id INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sweeps ADD COLUMN grid_key TEXT NOT NULL DEFAULT '';
+CREATE UNIQUE INDEX sweeps_by_study ON sweeps (study_id, grid_key) WHERE study_id <> 0;
+)sql";
+
 // The triggers that keep `kind`'s row of queue_totals equal to the queued
 // and running rows of `table`: the same for every unit table of the lifecycle.
 std::string queue_total_triggers(const std::string& table, const std::string& kind) {
@@ -246,6 +255,7 @@ const std::vector<std::string>& all_migrations() {
       std::string(kPointResultDocument),
       std::string(kIdempotencyKeys),
       std::string(kLeases),
+      std::string(kStudySweeps),
   };
   return migrations;
 }

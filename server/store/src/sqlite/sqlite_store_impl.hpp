@@ -57,4 +57,15 @@ void apply_counts(sqlite::Connection& connection, std::int64_t sweep_id, const C
 // was requested, else succeeded. Returns true when it ended now.
 bool settle_sweep(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs now);
 
+// Queued points cancelled at once and the cancel requested, so running ones
+// end it cancelled; the sweep settles. In the caller's transaction; true
+// when the sweep ended now.
+bool cancel_sweep_points(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs now);
+
+// Cancels (cancel_sweep_points) every sweep of a study that is final or asked
+// to cancel, while the sweep is neither final nor already cancelling: what a
+// study's end means for its evaluation grids (store.hpp, study_sweep). In the
+// caller's transaction.
+void cancel_sweeps_of_stopped_studies(sqlite::Connection& connection, TimeMs now);
+
 }  // namespace floatarm::server::store

@@ -149,6 +149,7 @@ bool SqliteStore::finish_study(std::int64_t id, const Claim& claim,
   if (finish_unit(*connection, kStudiesTable, id, claim, outcome) == Finished::NotHeld) {
     return false;
   }
+  cancel_sweeps_of_stopped_studies(*connection, now_ms());  // its evaluation grids end with it
   transaction.commit();
   return true;
 }
@@ -175,7 +176,12 @@ PageOf<StudyRow> SqliteStore::studies(std::optional<State> state, Page page) {
 
 CancelResult SqliteStore::cancel_study(std::int64_t id) {
   auto connection = impl_->pool.acquire();
-  return cancel_unit(*connection, kStudiesTable, id);
+  sqlite::Transaction transaction(*connection);
+  const CancelResult result = cancel_unit(*connection, kStudiesTable, id);
+  // Its evaluation grids stop too: queued points at once, running ones at their heartbeat.
+  if (result.found && !result.conflict) cancel_sweeps_of_stopped_studies(*connection, now_ms());
+  transaction.commit();
+  return result;
 }
 
 }  // namespace floatarm::server::store

@@ -150,7 +150,9 @@ std::optional<SweepRow> SqliteStore::sweep(std::int64_t id) {
 
 PageOf<SweepRow> SqliteStore::sweeps(std::optional<State> state, Page page) {
   auto connection = impl_->pool.acquire();
-  return read_page<SweepRow>(*connection, "sweeps", kSweepColumns, state, page, read_sweep);
+  // A study's evaluation grids are its own business (store.hpp, study_sweep).
+  return read_page<SweepRow>(*connection, "sweeps", kSweepColumns, state, page, read_sweep,
+                             "study_id = 0");
 }
 
 PageOf<PointRow> SqliteStore::points(std::int64_t sweep_id, const PointFilter& filter, Page page) {

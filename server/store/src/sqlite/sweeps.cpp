@@ -9,29 +9,28 @@
 #include "sqlite_store_impl.hpp"
 
 namespace floatarm::server::store {
+namespace {
 
-Admission SqliteStore::admit_sweep(const std::string& spec_json,
-                                   const std::vector<NewPoint>& points, std::uint64_t queue_limit,
-                                   const std::optional<IdempotencyKey>& key) {
-  auto connection = impl_->pool.acquire();
-  sqlite::Transaction transaction(*connection);
-  const TimeMs now = now_ms();
-  Admission admission;
-  if (!admissible(*connection, key, points.size(), queue_limit, now, admission)) {
-    transaction.commit();  // keeps the purge of expired keys; nothing else was written
-    return admission;
-  }
+// The sweep row and its points, queued (a sweep without points is done at
+// once), in the caller's transaction; `study_id` 0 for a user's sweep.
+std::int64_t insert_sweep_rows(sqlite::Connection& connection, const std::string& spec_json,
+                               const std::vector<NewPoint>& points, TimeMs now,
+                               std::int64_t study_id = 0, const std::string& grid_key = "") {
   std::int64_t id = 0;
   {
-    auto insert = connection->prepare(
-        "INSERT INTO sweeps (spec_json, total_points, created_ms, queued) "
-        "VALUES (?1, ?2, ?3, ?2) RETURNING id");
-    insert->bind(1, spec_json).bind(2, static_cast<std::uint64_t>(points.size())).bind(3, now);
+    auto insert = connection.prepare(
+        "INSERT INTO sweeps (spec_json, total_points, created_ms, queued, study_id, grid_key) "
+        "VALUES (?1, ?2, ?3, ?2, ?4, ?5) RETURNING id");
+    insert->bind(1, spec_json)
+        .bind(2, static_cast<std::uint64_t>(points.size()))
+        .bind(3, now)
+        .bind(4, study_id)
+        .bind(5, grid_key);
     insert->step();
     id = insert->column_int64(0);
   }
   {
-    auto insert = connection->prepare(
+    auto insert = connection.prepare(
         "INSERT INTO sweep_points (sweep_id, point_index, mass_ratio, target_x_m, target_y_m, "
         "target_z_m, schedule_index) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
     for (const NewPoint& point : points) {
@@ -46,7 +45,24 @@ Admission SqliteStore::admit_sweep(const std::string& spec_json,
       insert->reset();
     }
   }
-  settle_sweep(*connection, id, now);  // a sweep without points is done at once
+  settle_sweep(connection, id, now);
+  return id;
+}
+
+}  // namespace
+
+Admission SqliteStore::admit_sweep(const std::string& spec_json,
+                                   const std::vector<NewPoint>& points, std::uint64_t queue_limit,
+                                   const std::optional<IdempotencyKey>& key) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);
+  const TimeMs now = now_ms();
+  Admission admission;
+  if (!admissible(*connection, key, points.size(), queue_limit, now, admission)) {
+    transaction.commit();  // keeps the purge of expired keys; nothing else was written
+    return admission;
+  }
+  const std::int64_t id = insert_sweep_rows(*connection, spec_json, points, now);
   if (key) record_key(*connection, *key, id, now);
   transaction.commit();
   admission.id = id;
@@ -150,31 +166,63 @@ std::uint64_t SqliteStore::finish_points(std::int64_t sweep_id, const std::strin
   });
 }
 
+bool cancel_sweep_points(sqlite::Connection& connection, std::int64_t sweep_id, TimeMs now) {
+  CountDelta delta;
+  {
+    auto cancel = connection.prepare(
+        "UPDATE sweep_points SET state = 'cancelled', finished_ms = ?2 "
+        "WHERE sweep_id = ?1 AND state = 'queued'");
+    cancel->bind(1, sweep_id).bind(2, now).run();
+    const std::int64_t cancelled = connection.changes();
+    delta.add(State::Queued, -cancelled);
+    delta.add(State::Cancelled, cancelled);
+  }
+  apply_counts(connection, sweep_id, delta);
+  {
+    auto request = connection.prepare("UPDATE sweeps SET cancel_requested = 1 WHERE id = ?1");
+    request->bind(1, sweep_id).run();
+  }
+  // Ends now unless points are running; their finish_points ends it later.
+  return settle_sweep(connection, sweep_id, now);
+}
+
+void cancel_sweeps_of_stopped_studies(sqlite::Connection& connection, TimeMs now) {
+  std::vector<std::int64_t> sweeps;
+  {
+    auto query = connection.prepare(
+        "SELECT s.id FROM sweeps s JOIN studies t ON t.id = s.study_id "
+        "WHERE s.study_id <> 0 AND s.state IN ('queued', 'running') AND s.cancel_requested = 0 "
+        "AND (t.state IN ('succeeded', 'failed', 'cancelled') OR t.cancel_requested = 1)");
+    while (query->step()) sweeps.push_back(query->column_int64(0));
+  }
+  for (const std::int64_t id : sweeps) cancel_sweep_points(connection, id, now);
+}
+
 CancelResult SqliteStore::cancel_sweep(std::int64_t id) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
   CancelResult result = cancel_check(*connection, "sweeps", id);
   if (!result.found || result.conflict) return result;
-  const TimeMs now = now_ms();
-  CountDelta delta;
-  {
-    auto cancel = connection->prepare(
-        "UPDATE sweep_points SET state = 'cancelled', finished_ms = ?2 "
-        "WHERE sweep_id = ?1 AND state = 'queued'");
-    cancel->bind(1, id).bind(2, now).run();
-    const std::int64_t cancelled = connection->changes();
-    delta.add(State::Queued, -cancelled);
-    delta.add(State::Cancelled, cancelled);
-  }
-  apply_counts(*connection, id, delta);
-  {
-    auto request = connection->prepare("UPDATE sweeps SET cancel_requested = 1 WHERE id = ?1");
-    request->bind(1, id).run();
-  }
-  // Ends now unless points are running; their finish_points ends it later.
-  if (settle_sweep(*connection, id, now)) result.state = State::Cancelled;
+  if (cancel_sweep_points(*connection, id, now_ms())) result.state = State::Cancelled;
   transaction.commit();
   return result;
+}
+
+std::int64_t SqliteStore::study_sweep(std::int64_t study_id, const std::string& grid_key,
+                                      const std::string& spec_json,
+                                      const std::vector<NewPoint>& points) {
+  auto connection = impl_->pool.acquire();
+  sqlite::Transaction transaction(*connection);  // immediate: the lookup and insert are one
+  {
+    auto existing = connection->prepare(
+        "SELECT id FROM sweeps WHERE study_id = ?1 AND grid_key = ?2");
+    existing->bind(1, study_id).bind(2, grid_key);
+    if (existing->step()) return existing->column_int64(0);
+  }
+  const std::int64_t id =
+      insert_sweep_rows(*connection, spec_json, points, now_ms(), study_id, grid_key);
+  transaction.commit();
+  return id;
 }
 
 bool SqliteStore::release_point(std::int64_t sweep_id, std::uint64_t index, const Claim& claim) {
