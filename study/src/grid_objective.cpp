@@ -81,6 +81,11 @@ ObjectiveValue GridObjective::evaluate(const CoefficientValues& coefficients,
   SweepSpec sweep = sweep_;
   apply_coefficients(sweep, coefficients);
   const SweepGrid grid(std::move(sweep));  // SpecError when the coefficients are invalid
+  if (options_.runner) {
+    const SweepResult result = options_.runner->run(grid, cancel);
+    if (result.cancelled) throw std::runtime_error("cancelled");
+    return grid_objective_value(spec_, result.points);
+  }
   SweepOptions options;
   options.threads = options_.threads;
   options.cache = options_.cache;

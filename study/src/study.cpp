@@ -226,7 +226,8 @@ StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
   grid.threads = options.threads;
   grid.cache = options.cache;
   grid.progress = options.sweep_progress;
-  if (grid.cache == nullptr) {
+  grid.runner = options.grid_runner;
+  if (grid.cache == nullptr && grid.runner == nullptr) {
     own_cache = std::make_unique<InMemoryEvaluationCache>();
     grid.cache = own_cache.get();
   }

@@ -88,6 +88,7 @@ Json sweep_json(const store::SweepRow& row) {
           {"finished_at", time_json(row.finished_ms)},
           {"total_points", row.total_points},
           {"cancel_requested", row.cancel_requested},
+          {"study", row.study_id != 0 ? Json(row.study_id) : Json(nullptr)},
           {"counts",
            {{"queued", c.queued},
             {"running", c.running},

@@ -23,7 +23,7 @@ std::vector<study::Coefficient> coefficient_names(const study::StudySpec& spec) 
 }  // namespace
 
 StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const ServiceLimits& limits,
-                          const study::CancellationToken& cancel) {
+                          study::GridRunner& grids, const study::CancellationToken& cancel) {
   StudyRun run;
   try {
     const study::StudySpec spec = codec::decode_study(row.spec_json);
@@ -32,6 +32,7 @@ StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const
     options.threads = limits.study_threads;
     options.store = &evaluations;
     options.cancel = &cancel;
+    options.grid_runner = &grids;
     const study::StudyResult result = study::run_study(spec, options);
     if (result.cancelled && !store.study_cancel_requested(row.id)) {
       run.interrupted = true;  // the shutdown: the rows stay, the next start resumes

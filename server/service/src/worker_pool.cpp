@@ -12,6 +12,7 @@
 #include "floatarm/server/service/job_runner.hpp"
 #include "floatarm/server/service/process_identity.hpp"
 #include "floatarm/server/codec/sweep_documents.hpp"
+#include "floatarm/server/service/store_grid_runner.hpp"
 #include "floatarm/server/service/study_runner.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 
@@ -373,8 +374,19 @@ void WorkerPool::run_study(const store::StudyRow& study) {
                                        store::HeldUnit{store::UnitKind::Study, study.id, 0, claim});
     stop_if_stopping(running);
     if (store_.study_cancel_requested(study.id)) running.cancel();
-    // The token reaches each scenario of the running evaluation (core::RunLimits).
-    run = run_stored_study(store_, study, limits_, running.token());
+    // Each evaluation's grid is a sweep of the study that every worker helps
+    // with; this one runs its points too, under the study's worker name.
+    StoreGridRunner grids(
+        store_, study.id,
+        [&](std::int64_t sweep_id) {
+          const std::vector<store::PointRow> points =
+              store_.claim_points(sweep_id, claim.worker, point_batch(sweep_id));
+          if (points.empty()) return false;
+          run_points(sweep_id, points, claim.worker);
+          return true;
+        },
+        [this] { notify(); });
+    run = run_stored_study(store_, study, limits_, grids, running.token());
   }
   if (run.interrupted) {
     store_.release_study(study.id, claim);

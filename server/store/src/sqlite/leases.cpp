@@ -125,14 +125,14 @@ RecoveryReport SqliteStore::expire_leases(int max_attempts) {
   auto connection = impl_->pool.acquire();
   const TimeMs now = now_ms();
   // Read first without the write lock: most calls find nothing expired.
-  std::vector<std::pair<std::int64_t, bool>> sweeps;
+  std::vector<std::int64_t> sweeps;
   {
     auto query = connection->prepare(
-        "SELECT s.id, s.cancel_requested FROM sweeps s WHERE s.state = 'running' AND "
+        "SELECT s.id FROM sweeps s WHERE s.state = 'running' AND "
         "s.running > 0 AND EXISTS (SELECT 1 FROM sweep_points p WHERE p.sweep_id = s.id AND "
         "p.state = 'running' AND p.lease_expires_ms < ?1)");
     query->bind(1, now);
-    while (query->step()) sweeps.emplace_back(query->column_int64(0), query->column_int(1) != 0);
+    while (query->step()) sweeps.push_back(query->column_int64(0));
   }
   bool units_expired = false;
   for (const char* table : {"jobs", "studies"}) {
@@ -151,8 +151,16 @@ RecoveryReport SqliteStore::expire_leases(int max_attempts) {
   const Moved studies = expire_units(*connection, kStudiesTable, max_attempts, now);
   report.studies_requeued = studies.requeued;
   report.studies_abandoned = studies.abandoned;
+  // A study failed just now takes its grids with it, before their points
+  // are looked at: an expired point of such a grid ends cancelled, not queued.
   if (studies.abandoned > 0) cancel_sweeps_of_stopped_studies(*connection, now);
-  for (const auto& [sweep_id, cancel_requested] : sweeps) {
+  for (const std::int64_t sweep_id : sweeps) {
+    bool cancel_requested = false;
+    {
+      auto flag = connection->prepare("SELECT cancel_requested FROM sweeps WHERE id = ?1");
+      flag->bind(1, sweep_id);
+      cancel_requested = flag->step() && flag->column_int(0) != 0;
+    }
     const Moved points =
         expire_sweep_points(*connection, sweep_id, cancel_requested, max_attempts, now);
     report.points_requeued += points.requeued;

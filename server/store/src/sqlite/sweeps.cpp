@@ -211,16 +211,26 @@ CancelResult SqliteStore::cancel_sweep(std::int64_t id) {
 std::int64_t SqliteStore::study_sweep(std::int64_t study_id, const std::string& grid_key,
                                       const std::string& spec_json,
                                       const std::vector<NewPoint>& points) {
+  if (study_id <= 0) throw std::invalid_argument("study_sweep: a study's id is positive");
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);  // immediate: the lookup and insert are one
+  {
+    auto study = connection->prepare("SELECT 1 FROM studies WHERE id = ?1");
+    study->bind(1, study_id);
+    if (!study->step()) {
+      throw std::invalid_argument("study_sweep: there is no study " + std::to_string(study_id));
+    }
+  }
   {
     auto existing = connection->prepare(
         "SELECT id FROM sweeps WHERE study_id = ?1 AND grid_key = ?2");
     existing->bind(1, study_id).bind(2, grid_key);
     if (existing->step()) return existing->column_int64(0);
   }
-  const std::int64_t id =
-      insert_sweep_rows(*connection, spec_json, points, now_ms(), study_id, grid_key);
+  const TimeMs now = now_ms();
+  const std::int64_t id = insert_sweep_rows(*connection, spec_json, points, now, study_id, grid_key);
+  // A grid asked for by a study that has stopped meanwhile is cancelled at once.
+  cancel_sweeps_of_stopped_studies(*connection, now);
   transaction.commit();
   return id;
 }

@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "floatarm/study/evaluation_cache.hpp"
+#include "floatarm/study/grid_runner.hpp"
 #include "floatarm/study/objective.hpp"
 #include "floatarm/study/statistics.hpp"
 #include "floatarm/study/sweep_runner.hpp"
@@ -48,6 +49,9 @@ struct GridObjectiveOptions {
   unsigned threads = 0;                   // sweep workers, 0 = one per core
   EvaluationCache* cache = nullptr;       // shared across evaluations (and studies)
   SweepProgressSink* progress = nullptr;  // progress inside each evaluation
+  // Runs each evaluation's grid instead of run_sweep on `threads` (then
+  // `cache` and `progress` are the runner's business); optional.
+  GridRunner* runner = nullptr;
 };
 
 class GridObjective final : public Objective {

@@ -57,6 +57,8 @@ struct StudyOptions {
   StudyObserver* observer = nullptr;            // optional
   SweepProgressSink* sweep_progress = nullptr;  // progress inside each grid evaluation
   const CancellationToken* cancel = nullptr;    // optional
+  // Runs each grid evaluation (grid_runner.hpp) instead of `threads` here; optional.
+  GridRunner* grid_runner = nullptr;
 };
 
 // An objective evaluated at one set of coefficients outside the optimisation.

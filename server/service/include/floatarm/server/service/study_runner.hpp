@@ -1,7 +1,9 @@
 #pragma once
-// One study on one worker: NLopt over the training grid with every evaluation
-// a row of the store (so it resumes after a restart), progress in the study's
-// row, and the paper-vs-fitted result at the end.
+// One study driven by one worker: NLopt over the training grid with every
+// evaluation a row of the store (so it resumes after a restart), each
+// evaluation's grid run by `grids` (store_grid_runner.hpp: over every worker
+// sharing the store), progress in the study's row, and the paper-vs-fitted
+// result at the end.
 
 #include <cstdint>
 #include <string>
@@ -9,6 +11,7 @@
 #include "floatarm/server/service/service_limits.hpp"
 #include "floatarm/server/store/store.hpp"
 #include "floatarm/study/cancellation.hpp"
+#include "floatarm/study/grid_runner.hpp"
 
 namespace floatarm::server::service {
 
@@ -20,6 +23,6 @@ struct StudyRun {
 // Never throws. `cancel` is flipped by a user's cancel or by the shutdown;
 // `cancel_requested` tells the two apart afterwards.
 StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const ServiceLimits& limits,
-                          const study::CancellationToken& cancel);
+                          study::GridRunner& grids, const study::CancellationToken& cancel);
 
 }  // namespace floatarm::server::service

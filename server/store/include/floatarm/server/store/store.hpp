@@ -181,8 +181,11 @@ class Store {
   // queue like any other (any worker claims its points, its leases expire
   // and its cancel works as a sweep's), but it was admitted with its study:
   // it is not counted against a queue limit and sweeps() does not list it.
-  // When its study becomes final (finished, cancelled, failed by
-  // expire_leases) its sweeps that are not final are cancelled with it.
+  // When its study stops (becomes final: finished, cancelled, failed by
+  // expire_leases; or is asked to cancel) its sweeps that are not final are
+  // cancelled with it, in the same transaction; a grid asked for after that
+  // is cancelled at once. Throws std::invalid_argument for a study that does
+  // not exist.
   virtual std::int64_t study_sweep(std::int64_t study_id, const std::string& grid_key,
                                    const std::string& spec_json,
                                    const std::vector<NewPoint>& points) = 0;
