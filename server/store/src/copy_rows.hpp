@@ -36,7 +36,7 @@ struct Table {
   std::uint64_t max_batch;    // fewer rows at a time for tables of large documents
 };
 
-// Every table of the schema (version 4) but queue_totals, which the target's
+// Every table of the schema (version 5) but queue_totals, which the target's
 // triggers keep as the unit rows arrive; parents before children. A table or
 // column added by a later migration must be added here (the copy refuses a
 // schema whose column count differs).

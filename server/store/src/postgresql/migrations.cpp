@@ -3,8 +3,9 @@
 // (server/store/src/sqlite/migrations.cpp) so both report the same
 // schema_version() for the same logical schema: the PostgreSQL backend
 // arrived when SQLite was at version 4, so its migration 1 creates the whole
-// version-4 schema and 2..4 are recorded without change. Never edit a
-// migration that has shipped; the next schema change is migration 5 in both.
+// version-4 schema and 2..4 are recorded without change; from 5 on each
+// number is the same change in both. Never edit a migration that has
+// shipped; the next schema change is migration 6 in both.
 #include "migrations.hpp"
 
 #include <string>
@@ -210,11 +211,22 @@ CREATE TABLE processes (
 );
 )sql";
 
+// Migration 5: a study's evaluation grids as sweeps of their own (store.hpp,
+// study_sweep): each names its study and the study's key for the grid, one
+// sweep per key, which study_sweep's INSERT ... ON CONFLICT relies on. A
+// user's sweep has study_id 0, as every older row; the index leaves those out.
+// Columns with a constant default are added without rewriting the table.
+constexpr const char* kStudySweeps = R"sql(
+ALTER TABLE sweeps ADD COLUMN study_id BIGINT NOT NULL DEFAULT 0,
+  ADD COLUMN grid_key TEXT NOT NULL DEFAULT '';
+CREATE UNIQUE INDEX sweeps_by_study ON sweeps (study_id, grid_key) WHERE study_id <> 0;
+)sql";
+
 // Migration k is element k-1. 2..4 are SQLite's changes that version 1 here
 // already has (the point result document, idempotency keys, leases and the
 // process registry).
 const std::vector<std::string>& all_migrations() {
-  static const std::vector<std::string> migrations = {kVersion4Schema, "", "", ""};
+  static const std::vector<std::string> migrations = {kVersion4Schema, "", "", "", kStudySweeps};
   return migrations;
 }
 
