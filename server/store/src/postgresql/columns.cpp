@@ -51,6 +51,7 @@ SweepRow read_sweep(const Result& r, int i) {
   row.counts.succeeded = r.uint64(i, 10);
   row.counts.failed = r.uint64(i, 11);
   row.counts.cancelled = r.uint64(i, 12);
+  row.study_id = r.int64(i, 13);
   return row;
 }
 

@@ -25,7 +25,7 @@ JobRow read_job(const Result& result, int row);
 
 inline constexpr const char* kSweepColumns =
     "id, state, spec_json, total_points, created_ms, started_ms, finished_ms, cancel_requested, "
-    "queued, running, succeeded, failed, cancelled";
+    "queued, running, succeeded, failed, cancelled, study_id";
 SweepRow read_sweep(const Result& result, int row);
 
 inline constexpr const char* kPointColumns =

@@ -42,10 +42,12 @@ std::optional<Row> first_row(const Result& result, ReadRow<Row> read) {
 
 Result read_by_id(Connection& connection, const char* table, const char* columns, std::int64_t id);
 
-// Newest first; the page and the total come from one snapshot.
+// Newest first; the page and the total come from one snapshot. `scope`, when
+// given, is a condition every listed row meets (a constant, never user input).
 template <class Row>
 PageOf<Row> read_page(Connection& connection, const char* table, const char* columns,
-                      std::optional<State> state, Page page, ReadRow<Row> read);
+                      std::optional<State> state, Page page, ReadRow<Row> read,
+                      const char* scope = nullptr);
 
 // How finish_unit left the unit.
 enum class Finished {
@@ -87,10 +89,12 @@ inline constexpr const char* kLeaseExpiredErrorSql =
 // ------------------------------------------------------------------ template definitions
 template <class Row>
 PageOf<Row> read_page(Connection& connection, const char* table, const char* columns,
-                      std::optional<State> state, Page page, ReadRow<Row> read) {
+                      std::optional<State> state, Page page, ReadRow<Row> read,
+                      const char* scope) {
   Transaction snapshot(connection, Transaction::Mode::Snapshot);
   PageOf<Row> result;
-  const std::string where = state ? " WHERE state = $1" : " WHERE $1::text IS NULL";
+  std::string where = state ? " WHERE state = $1" : " WHERE $1::text IS NULL";
+  if (scope) where += std::string(" AND ") + scope;
   Params params;
   if (state) params.add(std::string(to_string(*state))); else params.add_null();
   constexpr auto kMax = static_cast<std::uint64_t>(INT64_MAX);

@@ -81,8 +81,9 @@ std::optional<SweepRow> PostgresStore::sweep(std::int64_t id) {
 
 PageOf<SweepRow> PostgresStore::sweeps(std::optional<State> state, Page page) {
   return impl_->run([&](pg::Connection& connection) {
+    // A study's evaluation grids are its own business (store.hpp, study_sweep).
     return pg::read_page<SweepRow>(connection, "sweeps", pg::kSweepColumns, state, page,
-                                   pg::read_sweep);
+                                   pg::read_sweep, "study_id = 0");
   });
 }
 
