@@ -87,7 +87,12 @@ RecoveryReport PostgresStore::expire_leases(int max_attempts) {
   report.jobs_requeued = jobs.requeued;
   report.jobs_abandoned = jobs.abandoned;
   const pg::Moved studies = impl_->run([&](pg::Connection& connection) {
-    return pg::expire_units(connection, pg::kStudiesTable, max_attempts);
+    pg::Transaction transaction(connection);
+    pg::Moved moved = pg::expire_units(connection, pg::kStudiesTable, max_attempts);
+    // A study that ended here takes its evaluation grids with it, atomically.
+    cancel_sweeps_of_studies(connection, moved.ended);
+    transaction.commit();
+    return moved;
   });
   report.studies_requeued = studies.requeued;
   report.studies_abandoned = studies.abandoned;

@@ -145,11 +145,12 @@ Moved expire_units(Connection& connection, const UnitTable& table, int max_attem
           "finished_ms = CASE WHEN cancel_requested OR attempts >= $1::int THEN clock.ms "
           "ELSE 0 END, "
           "lease_expires_ms = 0 FROM expired, clock WHERE id = expired.expired_id "
-          "RETURNING state) "
+          "RETURNING id, state) "
           "SELECT COUNT(*) FILTER (WHERE state = 'queued'), "
-          "COUNT(*) FILTER (WHERE state = 'failed') FROM moved",
+          "COUNT(*) FILTER (WHERE state = 'failed'), "
+          "COALESCE(array_agg(id ORDER BY id) FILTER (WHERE state <> 'queued'), '{}') FROM moved",
       Params().add(max_attempts));
-  return Moved{moved.uint64(0, 0), moved.uint64(0, 1)};
+  return Moved{moved.uint64(0, 0), moved.uint64(0, 1), moved.int64_array(0, 2)};
 }
 
 }  // namespace floatarm::server::store::pg

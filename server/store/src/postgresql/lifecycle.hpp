@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "floatarm/server/store/rows.hpp"
 #include "pg_connection.hpp"
@@ -78,6 +79,9 @@ bool cancel_requested(Connection& connection, const UnitTable& table, std::int64
 // expire at the same time (FOR UPDATE SKIP LOCKED).
 struct Moved {
   std::uint64_t requeued = 0, abandoned = 0;
+  // The units that ended (failed past max_attempts, or cancelled because
+  // their cancel was requested), for what ends with them.
+  std::vector<std::int64_t> ended;
 };
 Moved expire_units(Connection& connection, const UnitTable& table, int max_attempts);
 

@@ -71,6 +71,21 @@ std::optional<double> Result::optional_double(int row, int column) const {
   return std::strtod(PQgetvalue(result_, row, column), nullptr);
 }
 
+std::vector<std::int64_t> Result::int64_array(int row, int column) const {
+  std::vector<std::int64_t> values;
+  const char* text = PQgetvalue(result_, row, column);
+  const char* const end = text + PQgetlength(result_, row, column);
+  // Past the "{", then a number and its "," (or the closing "}") each time round.
+  for (const char* at = text + 1; at < end; ++at) {
+    std::int64_t value = 0;
+    const auto parsed = std::from_chars(at, end, value);
+    if (parsed.ec != std::errc()) break;  // "}" of an empty array
+    values.push_back(value);
+    at = parsed.ptr;
+  }
+  return values;
+}
+
 Params& Params::add(double value) {
   if (!std::isfinite(value)) return add_null();
   values_.emplace_back(format_double(value));

@@ -51,6 +51,8 @@ class Result {
   bool boolean(int row, int column) const;
   double double_or_nan(int row, int column) const;  // NULL (a non-finite number) reads as NaN
   std::optional<double> optional_double(int row, int column) const;
+  // A one-dimensional bigint[] without NULLs ("{1,2,3}" in text form).
+  std::vector<std::int64_t> int64_array(int row, int column) const;
 
  private:
   friend class Connection;

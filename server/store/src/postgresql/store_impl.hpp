@@ -9,6 +9,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "columns.hpp"
 #include "connection_pool.hpp"
@@ -86,6 +87,14 @@ std::uint64_t count_queued_units(pg::Connection& connection);
 Admission admit(PostgresStore::Impl& impl, std::uint64_t units, std::uint64_t queue_limit,
                 const std::optional<IdempotencyKey>& key,
                 const std::function<std::int64_t(pg::Connection&)>& insert);
+
+// What a study's stop (final, or asked to cancel) means for its evaluation
+// grids (store.hpp, study_sweep): each sweep of these studies that is not
+// final and not already cancelling is cancelled as cancel_sweep cancels one
+// (sweeps.cpp), in the caller's transaction, which has locked the studies'
+// rows. Returns how many sweeps changed.
+std::uint64_t cancel_sweeps_of_studies(pg::Connection& connection,
+                                       const std::vector<std::int64_t>& study_ids);
 
 // The stored use of `key` younger than `ttl_ms` (idempotency_keys.cpp).
 std::optional<KeyUse> find_key(pg::Connection& connection, const std::string& key, TimeMs ttl_ms);

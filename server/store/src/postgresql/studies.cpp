@@ -129,8 +129,14 @@ bool PostgresStore::finish_study(std::int64_t id, const Claim& claim,
     throw std::logic_error("finish_study: the outcome must be succeeded, failed or cancelled");
   }
   return impl_->run([&](pg::Connection& connection) {
-    return pg::finish_unit(connection, pg::kStudiesTable, id, claim, outcome) !=
-           pg::Finished::NotHeld;
+    pg::Transaction transaction(connection);
+    if (pg::finish_unit(connection, pg::kStudiesTable, id, claim, outcome) ==
+        pg::Finished::NotHeld) {
+      return false;  // nothing written
+    }
+    cancel_sweeps_of_studies(connection, {id});  // its evaluation grids end with it
+    transaction.commit();
+    return true;
   });
 }
 
@@ -161,8 +167,15 @@ PageOf<StudyRow> PostgresStore::studies(std::optional<State> state, Page page) {
 }
 
 CancelResult PostgresStore::cancel_study(std::int64_t id) {
-  return impl_->run(
-      [&](pg::Connection& connection) { return pg::cancel_unit(connection, pg::kStudiesTable, id); });
+  return impl_->run([&](pg::Connection& connection) {
+    pg::Transaction transaction(connection);
+    const CancelResult result = pg::cancel_unit(connection, pg::kStudiesTable, id);
+    // Its evaluation grids stop with the request, not when its run notices
+    // it: queued points at once, running ones as their holders finish.
+    if (result.found && !result.conflict) cancel_sweeps_of_studies(connection, {id});
+    transaction.commit();
+    return result;
+  });
 }
 
 }  // namespace floatarm::server::store

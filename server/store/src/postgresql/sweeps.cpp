@@ -11,8 +11,11 @@
 // point a concurrent release queues again. The points are still claimed FOR
 // UPDATE SKIP LOCKED (renew_leases locks points without the sweep). Claims
 // of one sweep are serialised on its row for the length of one statement.
+// A study's row comes before its sweeps: its end locks the study, then
+// cancels its sweeps (cancel_sweeps_of_studies).
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "store_impl.hpp"
 
@@ -65,7 +68,47 @@ void insert_points(pg::Connection& connection, std::int64_t sweep_id,
   }
 }
 
+// The cancel of every sweep that `which` (a condition on sweeps over the
+// statement's parameters, never user input) selects, as one statement's
+// CTEs: the sweeps locked first (the lock order above), queued points
+// cancelled at once, the cancel requested so that running points end the
+// sweep cancelled as they finish or are released, and each sweep settled.
+// Final sweeps are locked but not changed. The caller appends its SELECT over
+// "sweep" (locked_id, old_state: each selected sweep as it was) and "changed"
+// (id, state: each changed sweep as it is now).
+std::string cancel_sweeps_sql(const std::string& which) {
+  return std::string("WITH ") + kClockCte +
+         ", sweep AS MATERIALIZED (SELECT id AS locked_id, state AS old_state FROM sweeps "
+         "WHERE " + which + " ORDER BY id FOR NO KEY UPDATE), "
+         "open_sweep AS (SELECT locked_id FROM sweep WHERE old_state IN ('queued', 'running')), "
+         // ANY(ARRAY(...)): an index condition whatever the planner guesses of the CTE.
+         "points AS (UPDATE sweep_points SET state = 'cancelled', finished_ms = clock.ms "
+         "FROM clock WHERE sweep_id = ANY(ARRAY(SELECT locked_id FROM open_sweep)) "
+         "AND state = 'queued' RETURNING sweep_id AS p_sweep), "
+         "n AS (SELECT o.locked_id AS n_sweep, COUNT(p.p_sweep) AS c FROM open_sweep o "
+         "LEFT JOIN points p ON p.p_sweep = o.locked_id GROUP BY o.locked_id), "
+         "changed AS (UPDATE sweeps s SET cancel_requested = true, queued = s.queued - n.c, "
+         "cancelled = s.cancelled + n.c, " +
+         settle_sql("s.queued - n.c", "s.running", "true") +
+         " FROM n, clock WHERE s.id = n.n_sweep RETURNING s.id, s.state) ";
+}
+
 }  // namespace
+
+std::uint64_t cancel_sweeps_of_studies(pg::Connection& connection,
+                                       const std::vector<std::int64_t>& study_ids) {
+  if (study_ids.empty()) return 0;
+  pg::ArrayLiteral ids;
+  for (const std::int64_t id : study_ids) ids.add(id);
+  // "study_id <> 0" lets the partial index sweeps_by_study find them. A sweep
+  // already cancelling has no queued point left to cancel.
+  const pg::Result cancelled = connection.exec(
+      cancel_sweeps_sql("study_id = ANY($1::bigint[]) AND study_id <> 0 "
+                        "AND state IN ('queued', 'running') AND NOT cancel_requested") +
+          "SELECT COUNT(*) FROM changed",
+      pg::Params().add_array(ids.finish()));
+  return cancelled.uint64(0, 0);
+}
 
 Admission PostgresStore::admit_sweep(const std::string& spec_json,
                                      const std::vector<NewPoint>& points,
@@ -196,18 +239,7 @@ std::uint64_t PostgresStore::finish_points(std::int64_t sweep_id, const std::str
 CancelResult PostgresStore::cancel_sweep(std::int64_t id) {
   return impl_->run([&](pg::Connection& connection) {
     const pg::Result cancelled = connection.exec(
-        std::string("WITH ") + kClockCte +
-            ", sweep AS MATERIALIZED (SELECT id AS locked_id, state AS old_state FROM sweeps "
-            "WHERE id = $1 FOR NO KEY UPDATE), "
-            "open_sweep AS (SELECT locked_id FROM sweep WHERE old_state IN ('queued', 'running')), "
-            "points AS (UPDATE sweep_points SET state = 'cancelled', finished_ms = clock.ms "
-            "FROM clock WHERE sweep_id = (SELECT locked_id FROM open_sweep) AND state = 'queued' "
-            "RETURNING 1), "
-            "n AS (SELECT COUNT(*) AS c FROM points), "
-            "changed AS (UPDATE sweeps s SET cancel_requested = true, queued = s.queued - n.c, "
-            "cancelled = s.cancelled + n.c, " +
-            settle_sql("s.queued - n.c", "s.running", "true") +
-            " FROM n, clock WHERE s.id = (SELECT locked_id FROM open_sweep) RETURNING s.state) "
+        cancel_sweeps_sql("id = $1") +
             "SELECT (SELECT old_state FROM sweep), (SELECT state FROM changed)",
         pg::Params().add(id));
     CancelResult result;
