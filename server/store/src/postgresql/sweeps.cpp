@@ -12,7 +12,9 @@
 // UPDATE SKIP LOCKED (renew_leases locks points without the sweep). Claims
 // of one sweep are serialised on its row for the length of one statement.
 // A study's row comes before its sweeps: its end locks the study, then
-// cancels its sweeps (cancel_sweeps_of_studies).
+// cancels its sweeps (cancel_sweeps_of_studies); study_sweep locks the study
+// only after inserting a sweep no other transaction can see yet.
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,6 +70,42 @@ void insert_points(pg::Connection& connection, std::int64_t sweep_id,
   }
 }
 
+// Who a sweep belongs to: a user (study_id 0, the default) or one evaluation
+// grid of a study, named by the study's key for it.
+struct SweepOwner {
+  std::int64_t study_id = 0;
+  std::string grid_key;
+};
+
+// The sweep row and its points, queued (a sweep without points is done at
+// once), in the caller's transaction; its id. Empty when the owning study
+// already has a sweep under that grid key: then nothing is written. The
+// partial unique index sweeps_by_study decides, so of concurrent inserts
+// under one key exactly one writes (the others wait for it, then find its
+// row); a user's sweep is outside that index and always inserted.
+std::optional<std::int64_t> insert_sweep_rows(pg::Connection& connection,
+                                              const std::string& spec_json,
+                                              const std::vector<NewPoint>& points,
+                                              const SweepOwner& owner = {}) {
+  const pg::Result inserted = connection.exec(
+      std::string("WITH ") + kClockCte +
+          " INSERT INTO sweeps (spec_json, total_points, created_ms, queued, state, finished_ms, "
+          "study_id, grid_key) "
+          "SELECT $1, $2::bigint, clock.ms, $2::bigint, "
+          "CASE WHEN $2::bigint = 0 THEN 'succeeded' ELSE 'queued' END, "
+          "CASE WHEN $2::bigint = 0 THEN clock.ms ELSE 0 END, $3::bigint, $4 FROM clock "
+          "ON CONFLICT (study_id, grid_key) WHERE study_id <> 0 DO NOTHING RETURNING id",
+      pg::Params()
+          .add(spec_json)
+          .add(static_cast<std::uint64_t>(points.size()))
+          .add(owner.study_id)
+          .add(owner.grid_key));
+  if (inserted.rows() == 0) return std::nullopt;
+  const std::int64_t id = inserted.int64(0, 0);
+  insert_points(connection, id, points);
+  return id;
+}
+
 // The cancel of every sweep that `which` (a condition on sweeps over the
 // statement's parameters, never user input) selects, as one statement's
 // CTEs: the sweeps locked first (the lock order above), queued points
@@ -115,17 +153,48 @@ Admission PostgresStore::admit_sweep(const std::string& spec_json,
                                      std::uint64_t queue_limit,
                                      const std::optional<IdempotencyKey>& key) {
   return admit(*impl_, points.size(), queue_limit, key, [&](pg::Connection& connection) {
-    // A sweep without points is done at once.
-    const pg::Result inserted = connection.exec(
-        std::string("WITH ") + kClockCte +
-            " INSERT INTO sweeps (spec_json, total_points, created_ms, queued, state, finished_ms) "
-            "SELECT $1, $2::bigint, clock.ms, $2::bigint, "
-            "CASE WHEN $2::bigint = 0 THEN 'succeeded' ELSE 'queued' END, "
-            "CASE WHEN $2::bigint = 0 THEN clock.ms ELSE 0 END FROM clock RETURNING id",
-        pg::Params().add(spec_json).add(static_cast<std::uint64_t>(points.size())));
-    const std::int64_t id = inserted.int64(0, 0);
-    insert_points(connection, id, points);
-    return id;
+    return *insert_sweep_rows(connection, spec_json, points);  // a user's: always inserted
+  });
+}
+
+std::int64_t PostgresStore::study_sweep(std::int64_t study_id, const std::string& grid_key,
+                                        const std::string& spec_json,
+                                        const std::vector<NewPoint>& points) {
+  // Study ids start at 1; 0 would make a user's sweep.
+  if (study_id <= 0) {
+    throw std::invalid_argument("study_sweep: no study " + std::to_string(study_id));
+  }
+  return impl_->run([&](pg::Connection& connection) {
+    pg::Transaction transaction(connection);
+    const auto inserted =
+        insert_sweep_rows(connection, spec_json, points, SweepOwner{study_id, grid_key});
+    if (!inserted) {
+      // The study made this grid before (a resumed run): its sweep as it is,
+      // with the points already done.
+      const pg::Result found = connection.exec(
+          "SELECT id FROM sweeps WHERE study_id = $1 AND grid_key = $2",
+          pg::Params().add(study_id).add(grid_key));
+      transaction.commit();
+      return found.int64(0, 0);
+    }
+    // The study's row read under a share lock after the insert: a study that
+    // stopped (became final or was asked to cancel) before this point ran its
+    // cascade without seeing the new sweep, so the sweep is cancelled here; a
+    // study that stops later waits for this commit and its cascade sees it.
+    const pg::Result study = connection.exec(
+        "SELECT state IN ('succeeded', 'failed', 'cancelled') OR cancel_requested "
+        "FROM studies WHERE id = $1 FOR SHARE",
+        pg::Params().add(study_id));
+    if (study.rows() == 0) {
+      throw std::invalid_argument("study_sweep: no study " + std::to_string(study_id));
+    }
+    if (study.boolean(0, 0)) {
+      cancel_sweeps_of_studies(connection, {study_id});
+    } else if (!points.empty()) {
+      connection.exec(kNotifyWork);  // idle workers everywhere wake at the commit
+    }
+    transaction.commit();
+    return *inserted;
   });
 }
 

@@ -69,6 +69,9 @@ class PostgresStore final : public Store {
                              const std::function<void(const PointRow&)>& visit) override;
   CancelResult cancel_sweep(std::int64_t id) override;
   bool release_point(std::int64_t sweep_id, std::uint64_t index, const Claim& claim) override;
+  std::int64_t study_sweep(std::int64_t study_id, const std::string& grid_key,
+                           const std::string& spec_json,
+                           const std::vector<NewPoint>& points) override;
 
   Admission admit_study(const std::string& spec_json, std::uint64_t maxeval,
                         std::uint64_t queue_limit,
