@@ -188,13 +188,40 @@ TEST(StoreMigrations, AVersionThreeFileGainsLeasesAndItsRunningRowsComeBack) {
                     "INSERT INTO jobs (id, spec_json, created_ms, state, attempts, worker, started_ms) "
                     "VALUES (7, '{}', 1, 'running', 1, 'pid 99 worker 1', 2);");
   SqliteStore store(path);
-  EXPECT_EQ(store.schema_version(), 4);
+  EXPECT_EQ(store.schema_version(), latest_schema_version());
   EXPECT_EQ(store.job(7)->lease_expires_ms, 0) << "no lease: already passed";
   const RecoveryReport report = store.expire_leases(3);
   EXPECT_EQ(report.jobs_requeued, 1u);
   EXPECT_EQ(store.job(7)->state, State::Queued);
   EXPECT_EQ(store.job(7)->attempts, 1) << "the interrupted attempt stays counted";
   EXPECT_EQ(testing::query_int(path, "SELECT COUNT(*) FROM sqlite_master WHERE name = 'processes'"), 1);
+}
+
+TEST(StoreMigrations, AVersionFourFileKeepsItsSweepsAsUsersSweeps) {
+  TempFolder folder;
+  const std::string path = folder.file("version-4.db");
+  // A file as version 4 wrote it, with a sweep half done.
+  testing::exec_sql(path, migrations()[0] + migrations()[1] + migrations()[2] + migrations()[3] +
+                              "PRAGMA user_version = 4;");
+  testing::exec_sql(path,
+                    "INSERT INTO sweeps (id, spec_json, total_points, created_ms, state, queued, "
+                    "succeeded) VALUES (3, '{}', 2, 1, 'running', 1, 1);"
+                    "INSERT INTO sweep_points (sweep_id, point_index, mass_ratio, target_x_m, "
+                    "target_y_m, target_z_m, schedule_index, state) VALUES "
+                    "(3, 0, 1, 0, 0, 0, 0, 'succeeded'), (3, 1, 1, 0, 0, 0, 0, 'queued');");
+  SqliteStore store(path);
+  EXPECT_GE(store.schema_version(), 5);
+  const auto sweep = store.sweep(3);
+  ASSERT_TRUE(sweep);
+  EXPECT_EQ(sweep->study_id, 0) << "every older sweep is a user's";
+  EXPECT_EQ(sweep->counts.queued, 1u);
+  EXPECT_EQ(store.sweeps(std::nullopt, Page{}).total, 1u);
+  EXPECT_EQ(store.queued_sweeps().size(), 1u);
+  // Study sweeps work on the migrated file.
+  const std::int64_t study = store.insert_study("{}", 3);
+  const std::int64_t grid = store.study_sweep(study, "grid", "{}", testing::grid_points(2));
+  EXPECT_EQ(store.study_sweep(study, "grid", "{}", testing::grid_points(2)), grid);
+  EXPECT_EQ(store.sweeps(std::nullopt, Page{}).total, 1u);
 }
 
 }  // namespace

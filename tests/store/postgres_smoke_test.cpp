@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "floatarm/server/store/store.hpp"
+#include "migrations.hpp"
 #include "postgres_server.hpp"
 
 #ifdef FLOATARM_WITH_POSTGRESQL
@@ -41,6 +42,10 @@ std::string configured_location() {
   }();
   return location;
 }
+
+// The schema this build migrates to: the numbering is shared with SQLite's
+// (migrations.hpp here is the SQLite backend's).
+const int kLatestSchemaVersion = latest_schema_version();
 
 // Skipped without a server, or failed when FLOATARM_REQUIRE_POSTGRES=1.
 #define SKIP_WITHOUT_POSTGRES()                                  \
@@ -103,13 +108,13 @@ TEST(PostgresSmoke, OpensMigratedAndSaysWhichBackend) {
   std::atomic<int> at_latest{0};
   for (int i = 0; i < 4; ++i) {
     openers.emplace_back([&] {
-      if (open()->schema_version() == 4) ++at_latest;
+      if (open()->schema_version() == kLatestSchemaVersion) ++at_latest;
     });
   }
   for (auto& opener : openers) opener.join();
   EXPECT_EQ(at_latest.load(), 4);
   auto store = open();
-  EXPECT_EQ(store->schema_version(), 4);
+  EXPECT_EQ(store->schema_version(), kLatestSchemaVersion);
   EXPECT_EQ(store->backend(), "postgresql");
   EXPECT_EQ(store->lease_ms(), 30000);
 }
