@@ -33,6 +33,9 @@ struct Filled {
   std::int64_t running_job = 0, keyed_job = 0;
   std::vector<std::int64_t> sweeps;
   std::vector<std::int64_t> studies;
+  // The queued study's evaluation grid: a study sweep under grid_key.
+  std::int64_t study_sweep = 0, grid_owner = 0;
+  std::string grid_key = "grid-digest-1";
   std::string key = "copy-key-1";
   std::uint64_t running_points = 0;
 };
@@ -42,7 +45,8 @@ std::string worker(int k) { return std::string(kProcess) + "#" + std::to_string(
 // Jobs in every state (one with a trajectory, one running, one running with
 // its cancel requested, one under an idempotency key), a sweep with points in
 // several states and one that finished, studies with evaluations (one failed,
-// with a NaN objective), and the process that holds the running units.
+// with a NaN objective) and one queued with an evaluation grid (a study
+// sweep, one of its points done), and the process that holds the running units.
 Filled fill(Store& store) {
   Filled f;
   ProcessInfo process;
@@ -127,6 +131,12 @@ Filled fill(Store& store) {
   EXPECT_TRUE(store.finish_study(study, claim_of(*claimed_study), study_ok));
   const std::int64_t queued_study = store.insert_study("{\"study\":\"queued\"}", 4);
   f.studies = {study, queued_study};
+  // A resumed study finds its grid by key, the point done before included.
+  f.grid_owner = queued_study;
+  f.study_sweep = store.study_sweep(queued_study, f.grid_key, "{\"grid\":1}", testing::grid_points(4));
+  EXPECT_EQ(store.claim_points(f.study_sweep, worker(0), 1).size(), 1u);
+  EXPECT_EQ(store.finish_points(f.study_sweep, worker(0), {testing::succeeded_outcome(0, 0.125)}), 1u);
+  f.sweeps.push_back(f.study_sweep);
   return f;
 }
 
@@ -209,6 +219,7 @@ void expect_same_rows(Store& source, Store& target, const Filled& filled) {
     EXPECT_EQ(a->counts.succeeded, b->counts.succeeded);
     EXPECT_EQ(a->counts.failed, b->counts.failed);
     EXPECT_EQ(a->counts.cancelled, b->counts.cancelled);
+    EXPECT_EQ(a->study_id, b->study_id);
     const auto pa = source.points(id, {}, {1000, 0});
     const auto pb = target.points(id, {}, {1000, 0});
     EXPECT_EQ(pa.total, pb.total);
@@ -262,9 +273,24 @@ void expect_same_rows(Store& source, Store& target, const Filled& filled) {
     EXPECT_EQ(processes_a[i].points_held, processes_b[i].points_held);
     EXPECT_EQ(processes_a[i].studies_held, processes_b[i].studies_held);
   }
+  // The users' sweep list leaves the study's sweep out in both.
+  EXPECT_EQ(source.sweeps(std::nullopt, {1000, 0}).total, filled.sweeps.size() - 1);
+  EXPECT_EQ(target.sweeps(std::nullopt, {1000, 0}).total, filled.sweeps.size() - 1);
   // The derived totals agree with the rows they count.
   EXPECT_EQ(source.queued_units(), target.queued_units());
   EXPECT_EQ(source.running_units(), target.running_units());
+}
+
+// The copied study sweep keeps its study and grid key: its study finds it
+// again by the key on the target (no second sweep, no points inserted again).
+void expect_grid_found(Store& target, const Filled& filled) {
+  const auto sweep = target.sweep(filled.study_sweep);
+  ASSERT_TRUE(sweep);
+  EXPECT_EQ(sweep->study_id, filled.grid_owner);
+  EXPECT_EQ(target.study_sweep(filled.grid_owner, filled.grid_key, "{\"grid\":1}", testing::grid_points(4)),
+            filled.study_sweep);
+  EXPECT_EQ(target.sweep(filled.study_sweep)->total_points, 4u);
+  EXPECT_EQ(target.sweep(filled.study_sweep)->counts.succeeded, 1u);
 }
 
 // What happens on the target after the copy: new ids past the copied ones,
@@ -314,7 +340,7 @@ void expect_report(const CopyReport& report, const Filled& filled) {
   EXPECT_EQ(rows_of(report, "jobs"), filled.jobs.size());
   EXPECT_EQ(rows_of(report, "job_trajectories"), 1u);
   EXPECT_EQ(rows_of(report, "sweeps"), filled.sweeps.size());
-  EXPECT_EQ(rows_of(report, "sweep_points"), 12u + 2u + 3u);
+  EXPECT_EQ(rows_of(report, "sweep_points"), 12u + 2u + 3u + 4u);
   EXPECT_EQ(rows_of(report, "studies"), filled.studies.size());
   EXPECT_EQ(rows_of(report, "study_evaluations"), 3u);
   EXPECT_EQ(rows_of(report, "idempotency_keys"), 1u);
@@ -340,6 +366,7 @@ TEST(StoreCopy, SqliteFileIntoAnotherFile) {
   auto source = open_store(from);
   auto target = open_store(to);
   expect_same_rows(*source, *target, filled);
+  expect_grid_found(*target, filled);
   EXPECT_TRUE(testing::counters_match_rows(dynamic_cast<SqliteStore&>(*target), filled.sweeps.front()));
   expect_target_carries_on(*target, filled);
   EXPECT_TRUE(testing::counters_match_rows(dynamic_cast<SqliteStore&>(*target), filled.sweeps.front()));
@@ -419,6 +446,7 @@ TEST_F(StoreCopyPostgres, SqliteIntoPostgresReadsBackEqual) {
   auto source = open_store(source_file_);
   auto target = open_store(target_->conninfo());
   expect_same_rows(*source, *target, filled_);
+  expect_grid_found(*target, filled_);
   // Counters against rows, read independently of the store's code.
   const std::string open = std::to_string(filled_.sweeps.front());
   EXPECT_EQ(server_->query_value(target_->name(),
@@ -465,6 +493,7 @@ TEST_F(StoreCopyPostgres, PostgresBackIntoSqlite) {
   auto source = open_store(source_file_);
   auto copy = open_store(back);
   expect_same_rows(*source, *copy, filled_);
+  expect_grid_found(*copy, filled_);
   expect_target_carries_on(*copy, filled_);
 }
 
