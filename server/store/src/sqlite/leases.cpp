@@ -20,7 +20,9 @@ Moved expire_sweep_points(sqlite::Connection& connection, std::int64_t sweep_id,
   CountDelta delta;
   const std::string expired =
       " WHERE sweep_id = ?1 AND state = 'running' AND lease_expires_ms < ?2";
-  {
+  // A sweep whose cancel was requested: its expired points end cancelled
+  // whatever their attempts (as a unit's do), so only the others can fail.
+  if (!cancel_requested) {
     auto abandon = connection.prepare(
         std::string("UPDATE sweep_points SET state = 'failed', error = ") + kAbandonedErrorSql +
         ", error_field = '', finished_ms = ?2, lease_expires_ms = 0" + expired +
