@@ -405,6 +405,97 @@ TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSame
   EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
 }
 
+// The ids of every sweep, users' and studies' (GET /sweeps lists users'
+// only): ids from 1, with gaps where an insert lost a race (PostgreSQL
+// identities), up to the first run of 20 missing ones.
+std::vector<long long> sweep_ids(Api& http) {
+  std::vector<long long> ids;
+  for (long long id = 1, missing = 0; missing < 20; ++id) {
+    const Reply reply = http.get("/api/v1/sweeps/" + std::to_string(id));
+    if (reply.status == 200) {
+      ids.push_back(id);
+      missing = 0;
+    } else {
+      ++missing;
+    }
+  }
+  return ids;
+}
+
+// Issue 13 §4: one process drives the optimiser, every process runs the
+// points of each grid it asks for (the study's sweeps), and a cancel through
+// the front end stops the grid in flight within about a second everywhere.
+TEST_F(PostgresScaleTest, AStudysGridsAreRunByEveryWorkerProcessAndItsCancelReachesThem) {
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 3; ++i) start_worker(uri_);
+  Api http = front.api();
+  Json targets = Json::array();
+  for (int i = 0; i < 24; ++i) targets.push_back({-1.2 + 0.1 * i, 1.2 + 0.03 * i});
+  Json doc = {{"training", {{"base", {{"movement_time_s", 30}, {"servoing", {{"max_servos", 0}}}}},
+                            {"axes", {{"targets", targets}}}}},
+              {"coefficients", {{"a0", {{"lower", 40}, {"upper", 70}}}, {"a1", Json::object()}}},
+              {"optimizer", {{"algorithm", "BOBYQA"}, {"maxeval", 6}}}};
+  const Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+  const long long study_id = accepted["id"].get<long long>();
+  auto [study, final] = wait_for_state(http, url_of("studies", accepted["id"]), 120s);
+  ASSERT_TRUE(final) << study.dump();
+  EXPECT_EQ(study["state"], "succeeded") << study.dump();
+
+  // Its grids are sweeps of the study (not in the users' list), each point
+  // run once, by several of the processes between them.
+  EXPECT_EQ(http.get("/api/v1/sweeps").json()["total"], 0);
+  std::map<std::string, int> per_process;
+  int grids = 0;
+  long long last_id = 0;
+  for (const long long id : sweep_ids(http)) {
+    const std::string url = "/api/v1/sweeps/" + std::to_string(id);
+    const Json sweep = http.get(url).json();
+    last_id = id;
+    EXPECT_EQ(sweep["study"], study_id) << sweep.dump();
+    EXPECT_EQ(sweep["state"], "succeeded") << sweep.dump();
+    const FinishedSweep grid = read_finished(http, url, 24);
+    for (int attempts : grid.attempts) EXPECT_EQ(attempts, 1) << "sweep " << id;
+    for (const auto& [process, points] : points_per_process(grid)) per_process[process] += points;
+    ++grids;
+  }
+  EXPECT_GE(grids, 6);
+  EXPECT_GE(per_process.size(), 2u) << "one process ran every grid";
+  for (const auto& [process, points] : per_process) {
+    EXPECT_EQ(process.rfind("(not", 0), std::string::npos) << process << ": " << points << " points";
+    std::printf("[   points ] %s: %d\n", process.c_str(), points);
+  }
+
+  // A longer study, cancelled while a grid is in flight.
+  for (Json& t : targets) t[1] = t[1].get<double>() + 0.01;
+  doc["optimizer"]["maxeval"] = 200;
+  doc["training"]["axes"]["targets"] = Json::array();
+  for (int k = 0; k < 10; ++k) {
+    for (const Json& t : targets) doc["training"]["axes"]["targets"].push_back({t[0].get<double>() + 0.001 * k, t[1]});
+  }
+  const Json second = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(second.contains("id")) << second.dump();
+  auto [later, appeared] = poll_until(
+      [&] { return Json(sweep_ids(http)); },
+      [&](const Json& ids) { return !ids.empty() && ids.back().get<long long>() > last_id; }, 60s, 5ms);
+  ASSERT_TRUE(appeared) << "the second study's first grid never came";
+  const std::string grid_url = "/api/v1/sweeps/" + std::to_string(later.back().get<long long>());
+  const Json running = wait_until_done(http, grid_url, 10);
+  ASSERT_EQ(running["state"], "running") << running.dump();
+  const auto asked = Clock::now();
+  ASSERT_EQ(http.post(url_of("studies", second["id"]) + "/cancel", "").status / 100, 2);
+  auto [cancelled, ended] = poll_until(
+      [&] { return http.get(grid_url).json(); },
+      [](const Json& g) { return g["state"] == "cancelled"; }, 10s, 5ms);
+  ASSERT_TRUE(ended) << cancelled.dump();
+  report_timing("a study's cancel to its grid stopped in every process", seconds_since(asked));
+  EXPECT_LT(seconds_since(asked), 1.5);
+  EXPECT_EQ(cancelled["counts"]["running"], 0) << cancelled.dump();
+  EXPECT_EQ(cancelled["counts"]["queued"], 0) << cancelled.dump();
+  auto [stopped, stopped_final] = wait_for_state(http, url_of("studies", second["id"]), 10s);
+  EXPECT_EQ(stopped["state"], "cancelled") << stopped.dump();
+}
+
 TEST_F(PostgresScaleTest, AFrontEndAndFourWorkersStartedAtOnceOnAnEmptyDatabaseAllComeUp) {
   // Each process migrates the empty database as it opens it: they race.
   std::vector<WorkerProcess*> launched;
