@@ -140,7 +140,6 @@ constexpr OptionSpec kOptions[] = {
     kLeaseOption,
     kMaxAttemptsOption,
     kClaimBatchOption,
-    kStudyThreadsOption,
     kMaxSimulatedTimeOption,
 };
 

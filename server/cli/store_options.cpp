@@ -44,7 +44,6 @@ service::ServiceLimits parse_worker_limits(const ParsedArguments& args, std::str
     limits.workers = static_cast<unsigned>(parse_count(args, threads_option, 0, 0, 256));
   }
   limits.max_attempts = static_cast<int>(parse_count(args, "--max-attempts", 3, 1, 100));
-  limits.study_threads = static_cast<unsigned>(parse_count(args, "--study-threads", 1, 1, 256));
   limits.point_batch = parse_count(args, "--claim-batch", limits.point_batch, 1, 1000);
   limits.max_simulated_time_s =
       parse_seconds(args, "--max-simulated-time-s", limits.max_simulated_time_s, 1.0, 1e9);

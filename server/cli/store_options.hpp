@@ -30,8 +30,6 @@ inline constexpr OptionSpec kMaxAttemptsOption{
 inline constexpr OptionSpec kClaimBatchOption{
     "--claim-batch", "N",
     "sweep points a worker claims and finishes at once, one round trip each (default 4)"};
-inline constexpr OptionSpec kStudyThreadsOption{
-    "--study-threads", "N", "sweep threads inside one study evaluation (default 1)"};
 inline constexpr OptionSpec kMaxSimulatedTimeOption{
     "--max-simulated-time-s", "S",
     "simulated time one scenario may take; longer specs are refused with 422 (default 3600)"};

@@ -46,7 +46,6 @@ constexpr OptionSpec kOptions[] = {
     kLeaseOption,
     kMaxAttemptsOption,
     kClaimBatchOption,
-    kStudyThreadsOption,
     kMaxSimulatedTimeOption,
 };
 

@@ -22,14 +22,13 @@ std::vector<study::Coefficient> coefficient_names(const study::StudySpec& spec) 
 
 }  // namespace
 
-StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const ServiceLimits& limits,
-                          study::GridRunner& grids, const study::CancellationToken& cancel) {
+StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, study::GridRunner& grids,
+                          const study::CancellationToken& cancel) {
   StudyRun run;
   try {
     const study::StudySpec spec = codec::decode_study(row.spec_json);
     StoredEvaluations evaluations(store, row.id, coefficient_names(spec));
     study::StudyOptions options;
-    options.threads = limits.study_threads;
     options.store = &evaluations;
     options.cancel = &cancel;
     options.grid_runner = &grids;

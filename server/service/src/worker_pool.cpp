@@ -386,7 +386,7 @@ void WorkerPool::run_study(const store::StudyRow& study) {
           return true;
         },
         [this] { notify(); });
-    run = run_stored_study(store_, study, limits_, grids, running.token());
+    run = run_stored_study(store_, study, grids, running.token());
   }
   if (run.interrupted) {
     store_.release_study(study.id, claim);

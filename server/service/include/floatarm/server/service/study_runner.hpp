@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <string>
 
-#include "floatarm/server/service/service_limits.hpp"
 #include "floatarm/server/store/store.hpp"
 #include "floatarm/study/cancellation.hpp"
 #include "floatarm/study/grid_runner.hpp"
@@ -22,7 +21,7 @@ struct StudyRun {
 
 // Never throws. `cancel` is flipped by a user's cancel or by the shutdown;
 // `cancel_requested` tells the two apart afterwards.
-StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, const ServiceLimits& limits,
-                          study::GridRunner& grids, const study::CancellationToken& cancel);
+StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, study::GridRunner& grids,
+                          const study::CancellationToken& cancel);
 
 }  // namespace floatarm::server::service

@@ -2,6 +2,9 @@
 // The worker threads of `floatarm serve` and `floatarm worker`. Each worker
 // claims one unit at a time from the store (a job, a sweep point or a whole
 // study), runs it and writes its outcome; nothing is handed out in memory.
+// A worker that claims a study drives its optimiser; each grid it asks for is
+// a sweep of the study (store_grid_runner.hpp) whose points every worker of
+// every process claims in the rotation below, the driver included.
 //
 // Leases (store.hpp): every claim holds a lease that this pool's heartbeat
 // thread renews for all its running units in one call, every third of the
@@ -28,8 +31,8 @@
 // (FIFO), then each sweep with queued points (oldest first), then the study
 // queue, then around again. A 100 000-point sweep therefore delays a single
 // job by one batch of points, not by the sweep. Studies are long (minutes), so at most
-// workers − 1 of them run at once when there are two workers or more: one
-// worker always stays for jobs and points.
+// workers − 1 of them are driven at once when there are two workers or more:
+// one worker always stays for jobs and points (its studies' points among them).
 //
 // Stops: every running unit has a stop token (running_units.hpp) that its
 // scenarios read between control periods. A cancel of a running job or sweep
