@@ -131,6 +131,26 @@ std::string cancel_sweeps_sql(const std::string& which) {
          " FROM n, clock WHERE s.id = n.n_sweep RETURNING s.id, s.state) ";
 }
 
+// A sweep this large refreshes the planner's statistics of sweep_points
+// when it is a tenth of the table or more (or the table was never analysed).
+constexpr std::size_t kAnalyzeFromPoints = 1000;
+
+// After a large sweep is stored: without statistics that count its queued
+// points, the planner thinks the queued index holds a few rows and claims by
+// reading and sorting every queued point of the sweep (65 ms for 8 of 200 000,
+// against 0.7 ms through the index in order once analysed), until autovacuum
+// analyses the table a minute or more later. ANALYZE samples a fixed number
+// of rows (tens of milliseconds), runs after the commit (it holds no lock the
+// workers need) and invalidates the prepared plans built without it.
+void refresh_point_statistics(pg::Connection& connection, std::size_t inserted) {
+  const pg::Result estimate =
+      connection.exec("SELECT reltuples FROM pg_class WHERE oid = 'sweep_points'::regclass");
+  const double rows = estimate.double_or_nan(0, 0);
+  if (!(rows >= 0.0) || static_cast<double>(inserted) * 10.0 >= rows) {
+    connection.exec_script("ANALYZE sweep_points");
+  }
+}
+
 }  // namespace
 
 std::uint64_t cancel_sweeps_of_studies(pg::Connection& connection,
@@ -152,9 +172,17 @@ Admission PostgresStore::admit_sweep(const std::string& spec_json,
                                      const std::vector<NewPoint>& points,
                                      std::uint64_t queue_limit,
                                      const std::optional<IdempotencyKey>& key) {
-  return admit(*impl_, points.size(), queue_limit, key, [&](pg::Connection& connection) {
-    return *insert_sweep_rows(connection, spec_json, points);  // a user's: always inserted
-  });
+  const Admission admission =
+      admit(*impl_, points.size(), queue_limit, key, [&](pg::Connection& connection) {
+        return *insert_sweep_rows(connection, spec_json, points);  // a user's: always inserted
+      });
+  if (admission.id && points.size() >= kAnalyzeFromPoints) {
+    impl_->run([&](pg::Connection& connection) {
+      refresh_point_statistics(connection, points.size());
+      return 0;
+    });
+  }
+  return admission;
 }
 
 std::int64_t PostgresStore::study_sweep(std::int64_t study_id, const std::string& grid_key,
@@ -221,10 +249,11 @@ std::vector<PointRow> PostgresStore::claim_points(std::int64_t sweep_id, const s
             "FOR NO KEY UPDATE), "
             "picked AS MATERIALIZED (SELECT point_index AS picked_index FROM sweep_points "
             "WHERE sweep_id = (SELECT locked_id FROM sweep) AND state = 'queued' "
-            "ORDER BY point_index LIMIT $3::bigint FOR UPDATE SKIP LOCKED), "
+            "ORDER BY point_index LIMIT " + std::to_string(sql_limit(limit)) +
+            " FOR UPDATE SKIP LOCKED), "
             "claimed AS (UPDATE sweep_points SET state = 'running', attempts = attempts + 1, "
             "worker = $2, started_ms = clock.ms, finished_ms = 0, "
-            "lease_expires_ms = clock.ms + $4::bigint FROM picked, clock "
+            "lease_expires_ms = clock.ms + $3::bigint FROM picked, clock "
             "WHERE sweep_id = $1 AND point_index = picked.picked_index RETURNING " +
             pg::kPointColumns +
             "), n AS (SELECT COUNT(*) AS claimed_count FROM claimed), "
@@ -237,7 +266,6 @@ std::vector<PointRow> PostgresStore::claim_points(std::int64_t sweep_id, const s
         pg::Params()
             .add(sweep_id)
             .add(worker)
-            .add(sql_limit(limit))
             .add(std::int64_t{impl_->options.lease_ms}));
     std::vector<PointRow> rows;
     rows.reserve(static_cast<std::size_t>(claimed.rows()));
