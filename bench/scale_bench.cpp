@@ -1,9 +1,10 @@
 // Many processes on one store (issue 13 §6), SQLite and PostgreSQL in the
 // same run, so their ratio holds on a shared machine:
 // - BM_StoreCostPerPoint/<backend>/<batch>: what the store costs one worker
-//   per sweep point, without the scenario: a claim of `batch` points, one
-//   lease renewal of them (a heartbeat; a process sends one a second, so one
-//   per batch overstates it) and their fenced finish in one transaction.
+//   per sweep point, without the scenario: a claim of `batch` points and
+//   their fenced finish in one transaction, and the heartbeat (a renewal of
+//   what the worker holds) as often as a worker sends one: once a second,
+//   which at kScenarioMs a point is once every kPointsPerHeartbeat points.
 //   Counter us_per_point. Target: under 2 % of one default scenario.
 // - BM_DefaultScenario: one point of the same sweep run (study::evaluate_point),
 //   what that 2 % is of. Counter ms_per_point.
@@ -70,9 +71,12 @@ floatarm::testing::TempFolder& folder() {
   return instance;
 }
 
+// The tests' throwaway server, or the one FLOATARM_TEST_POSTGRES names (a
+// conninfo: measure against a production-like server with fsync on).
 floatarm::testing::PostgresServer& postgres() {
-  static std::unique_ptr<floatarm::testing::PostgresServer> server =
-      std::make_unique<floatarm::testing::PostgresServer>();
+  std::string why_not;
+  floatarm::testing::PostgresServer* server = floatarm::testing::shared_postgres(&why_not);
+  if (server == nullptr) throw std::runtime_error("no PostgreSQL for the benchmark: " + why_not);
   return *server;
 }
 
@@ -100,12 +104,18 @@ const std::string& result_text() {
   return text;
 }
 
+// The issue's figure for one default scenario (BM_DefaultScenario measures
+// it: 5.3 ms here); the smaller, the more heartbeats per point are counted.
+constexpr double kScenarioMs = 4.0;
+constexpr std::uint64_t kPointsPerHeartbeat = static_cast<std::uint64_t>(1000.0 / kScenarioMs);
+
 void BM_StoreCostPerPoint(benchmark::State& state) {
   const int backend = static_cast<int>(state.range(0));
   const auto batch = static_cast<std::uint64_t>(state.range(1));
   const std::unique_ptr<Store> store = server::store::open_store(fresh_location(backend));
   const std::string worker = "bench/1/1#1";
   std::uint64_t done = 0;
+  std::uint64_t since_heartbeat = 0;
   std::int64_t sweep = store->insert_sweep("{}", points(200000));
   for (auto _ : state) {
     std::vector<server::store::PointRow> claimed = store->claim_points(sweep, worker, batch);
@@ -127,7 +137,11 @@ void BM_StoreCostPerPoint(benchmark::State& state) {
       outcome.wall_time_s = 0.004;
       outcomes.push_back(std::move(outcome));
     }
-    store->renew_leases("bench/1/1", held);
+    since_heartbeat += claimed.size();
+    if (since_heartbeat >= kPointsPerHeartbeat) {
+      store->renew_leases("bench/1/1", held);
+      since_heartbeat = 0;
+    }
     done += store->finish_points(sweep, worker, outcomes);
   }
   // A rate of done / 1e6 per second, inverted: microseconds per point.
@@ -208,7 +222,7 @@ void BM_WorkerProcesses(benchmark::State& state) {
 
 BENCHMARK(BM_DefaultScenario)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_StoreCostPerPoint)
-    ->ArgsProduct({{kSqlite, kPostgresql}, {1, 8, 64}})
+    ->ArgsProduct({{kSqlite, kPostgresql}, {1, 4, 16, 64}})
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime()
     ->MinTime(1.0);
