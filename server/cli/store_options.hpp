@@ -29,7 +29,7 @@ inline constexpr OptionSpec kMaxAttemptsOption{
     "--max-attempts", "N", "claims of one unit; a lease passing on the last one fails it (default 3)"};
 inline constexpr OptionSpec kClaimBatchOption{
     "--claim-batch", "N",
-    "sweep points a worker claims and finishes at once, one round trip each (default 4)"};
+    "sweep points a worker claims and finishes at once, one round trip each (default 16)"};
 inline constexpr OptionSpec kMaxSimulatedTimeOption{
     "--max-simulated-time-s", "S",
     "simulated time one scenario may take; longer specs are refused with 422 (default 3600)"};

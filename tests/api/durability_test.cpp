@@ -29,8 +29,8 @@ Json durable_sweep() {
 }
 
 // What the server's 2 workers hold at most: a claimed batch of points each
-// (--claim-batch, default 4), running one by one.
-constexpr int kHeldAtMost = 2 * 4;
+// (--claim-batch, default 16), running one by one.
+constexpr int kHeldAtMost = 2 * 16;
 
 // The points of sweep `sweep_id` that the database says are running, read
 // on a connection of its own (the server may be stopped). Empty on error.

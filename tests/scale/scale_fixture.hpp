@@ -18,9 +18,9 @@
 namespace floatarm::apitest {
 
 // The points one worker thread claims at once while a sweep has many queued
-// (floatarm worker --claim-batch, default 4): what a killed or stopped worker
+// (floatarm worker --claim-batch, default 16): what a killed or stopped worker
 // of one thread can hold.
-inline constexpr std::size_t kClaimBatch = 4;
+inline constexpr std::size_t kClaimBatch = 16;
 
 
 using floatarm::testing::PostgresServer;

@@ -13,7 +13,7 @@ struct ServiceLimits {
   std::uint64_t queue_limit = 200000;        // queued units (jobs + points + studies) before 429
   std::uint64_t max_sweep_points = 100000;   // points in one sweep before 413
   int max_attempts = 3;                      // claims of one unit; a lease passing on the last fails it
-  std::uint64_t point_batch = 4;             // sweep points one worker claims (and finishes) at once
+  std::uint64_t point_batch = 16;            // sweep points one worker claims (and finishes) at once
   std::size_t max_trajectory_samples = 2000; // held while a job runs and stored (decimated)
   // Simulated time per scenario (a job, a sweep point, a study's scenario), s:
   // a spec whose worst case passes it is refused (422); a run that velocity
