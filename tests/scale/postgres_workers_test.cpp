@@ -341,6 +341,70 @@ TEST_F(PostgresScaleTest, TheDatabaseCrashedAndRestartedMidSweepLosesAndDuplicat
   EXPECT_EQ(running_workers, kWorkers) << listed.dump();
 }
 
+// Lost connections and then the database away in the middle of a study (its
+// grids spread over two worker processes): the driver retries instead of
+// recording a failed evaluation, its lease passes during the outage, and the
+// study resumed after the restart has the evaluations and the best point of
+// an uninterrupted run.
+TEST_F(PostgresScaleTest, AStudyOutlivesLostConnectionsAndADatabaseRestartWithTheEvaluationsOfAnUninterruptedRun) {
+  ASSERT_NO_THROW(use_own_server());
+  ServerProcess& front = start_front(uri_);
+  for (int i = 0; i < 2; ++i) start_worker(uri_);
+  Api http = front.api();
+  const Json doc = Json::parse(R"({
+    "training": {
+      "base": {"movement_time_s": 30, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[1, 1], [-1, 2], [0.5, 1.5], [-0.5, 1], [1.2, 1.4], [-1.1, 1.6]]}
+    },
+    "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
+    "optimizer": {"algorithm": "BOBYQA", "maxeval": 40}
+  })");
+  const Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+  const std::string url = url_of("studies", accepted["id"]);
+  auto [some, started] = poll_until(
+      [&] { return http.get(url + "/evaluations").json(); },
+      [](const Json& p) { return p["items"].is_array() && p["items"].size() >= 3; }, 60s, 5ms);
+  ASSERT_TRUE(started) << some.dump();
+
+  // Every process's connections cut, mid-evaluation, while the database
+  // stays up: the next statement of each fails once.
+  for (int cut = 0; cut < 6; ++cut) {
+    const int killed = std::stoi(query(
+        "SELECT COUNT(pg_terminate_backend(pid)) FROM pg_stat_activity "
+        "WHERE datname = current_database() AND pid <> pg_backend_pid()"));
+    EXPECT_GT(killed, 0);
+    std::this_thread::sleep_for(150ms);
+  }
+  own_pg_->crash();  // pg_ctl stop -m immediate, mid-evaluation
+  std::this_thread::sleep_for(3s);  // three leases of 1 s pass meanwhile
+  own_pg_->restart();
+  const auto restarted_at = Clock::now();
+
+  auto [study, final] = wait_for_state(http, url, 120s);
+  ASSERT_TRUE(final) << study.dump();
+  report_timing("restart to the study finished", seconds_since(restarted_at));
+  EXPECT_EQ(study["state"], "succeeded") << study.dump();
+  const Json all = http.get(url + "/evaluations").json();
+  const Json& items = all["items"];
+  ASSERT_TRUE(items.is_array()) << all.dump();
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    EXPECT_EQ(items[i]["index"], i);
+    EXPECT_EQ(items[i]["failed"], false) << "evaluation " << i << ": " << items[i].dump();
+  }
+  const fs::path file = write("study.json", doc.dump());
+  const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(), file.string()});
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  const Json expected = Json::parse(read_file(dir_ / "cli.json"));
+  ASSERT_EQ(expected["evaluation_records"].size(), items.size());
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"]) << "evaluation " << i;
+  }
+  ASSERT_TRUE(study["best"].is_object()) << study.dump();
+  EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
+  EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
+}
+
 TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSameEvaluations) {
   ServerProcess& front = start_front(uri_);
   WorkerProcess& first = start_worker(uri_);

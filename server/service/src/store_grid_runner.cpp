@@ -7,6 +7,7 @@
 
 #include "floatarm/server/codec/sweep_documents.hpp"
 #include "floatarm/study/canonical_spec.hpp"
+#include "store_retry.hpp"
 
 namespace floatarm::server::service {
 namespace {
@@ -40,8 +41,10 @@ study::SweepResult StoreGridRunner::run(const study::SweepGrid& grid,
   std::vector<store::NewPoint> points;
   points.reserve(grid.size());
   for (std::uint64_t i = 0; i < grid.size(); ++i) points.push_back(codec::new_point(grid.point(i)));
-  const std::int64_t sweep_id =
-      store_.study_sweep(study_id_, study::sha256_hex(spec_json), spec_json, points);
+  // Every store call waits out a database that is briefly away (store_retry.hpp).
+  const std::string grid_key = study::sha256_hex(spec_json);
+  const std::int64_t sweep_id = until_the_store_answers(
+      cancel, [&] { return store_.study_sweep(study_id_, grid_key, spec_json, points); });
   announce_();
 
   study::SweepResult result;
@@ -52,23 +55,24 @@ study::SweepResult StoreGridRunner::run(const study::SweepGrid& grid,
       result.cancelled = true;
       return result;
     }
-    if (run_some_points_(sweep_id)) continue;
-    row = store_.sweep(sweep_id);
+    if (until_the_store_answers(cancel, [&] { return run_some_points_(sweep_id); })) continue;
+    row = until_the_store_answers(cancel, [&] { return store_.sweep(sweep_id); });
     if (!row) throw std::runtime_error("the sweep of an evaluation grid is gone");
     if (store::is_final(row->state)) break;
     sleep_unless_cancelled(kWaitForOthers, cancel);  // its last points run elsewhere
   }
   if (row->state == store::State::Cancelled || row->counts.cancelled > 0) {
-    if (cancel.cancelled() || store_.study_cancel_requested(study_id_)) {
+    if (cancel.cancelled() ||
+        until_the_store_answers(cancel, [&] { return store_.study_cancel_requested(study_id_); })) {
       result.cancelled = true;
       return result;
     }
     throw std::runtime_error("sweep " + std::to_string(sweep_id) +
                              " of this evaluation grid was cancelled");
   }
-  store_.visit_finished_points(sweep_id, [&](const store::PointRow& point) {
-    result.points.push_back(codec::point_result(grid, point));
-  });
+  const std::vector<store::PointRow> rows =
+      until_the_store_answers(cancel, [&] { return store_.finished_points(sweep_id); });
+  for (const store::PointRow& point : rows) result.points.push_back(codec::point_result(grid, point));
   for (const study::PointResult& point : result.points) {
     ++result.done;
     if (point.failed) ++result.failed;

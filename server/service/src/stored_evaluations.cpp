@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "floatarm/server/codec/study_documents.hpp"
+#include "store_retry.hpp"
 
 namespace floatarm::server::service {
 namespace {
@@ -25,12 +26,15 @@ std::optional<study::EvaluationRecord> best_of(const std::vector<study::Evaluati
 }
 
 StoredEvaluations::StoredEvaluations(store::Store& store, std::int64_t study_id,
-                                     std::vector<study::Coefficient> names)
-    : store_(store), study_id_(study_id), names_(std::move(names)) {}
+                                     std::vector<study::Coefficient> names,
+                                     const study::CancellationToken& stop)
+    : store_(store), study_id_(study_id), names_(std::move(names)), stop_(stop) {}
 
 std::vector<study::EvaluationRecord> StoredEvaluations::load() {
   std::vector<study::EvaluationRecord> records;
-  for (const store::EvaluationRow& row : store_.evaluations(study_id_)) {
+  const std::vector<store::EvaluationRow> rows =
+      until_the_store_answers(stop_, [&] { return store_.evaluations(study_id_); });
+  for (const store::EvaluationRow& row : rows) {
     records.push_back(codec::evaluation_record(row));
   }
   best_ = best_of(records);
@@ -45,11 +49,19 @@ void StoredEvaluations::append(const study::EvaluationRecord& record) {
     best_objective = best_->objective;
     best_json = codec::encode_evaluation(*best_, names_);
   }
-  store_.append_evaluation(study_id_, codec::evaluation_row(record), best_objective, best_json);
+  const store::EvaluationRow row = codec::evaluation_row(record);
+  // Idempotent for an index already stored, so a retry after a lost answer is safe.
+  until_the_store_answers(stop_, [&] {
+    store_.append_evaluation(study_id_, row, best_objective, best_json);
+    return true;
+  });
 }
 
 void StoredEvaluations::discard_from(std::uint64_t index) {
-  store_.discard_evaluations_from(study_id_, index);
+  until_the_store_answers(stop_, [&] {
+    store_.discard_evaluations_from(study_id_, index);
+    return true;
+  });
   load();  // the best among what is left
 }
 

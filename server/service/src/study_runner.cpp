@@ -5,6 +5,7 @@
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/server/codec/study_documents.hpp"
 #include "floatarm/server/service/stored_evaluations.hpp"
+#include "store_retry.hpp"
 #include "floatarm/study/study.hpp"
 
 namespace floatarm::server::service {
@@ -27,18 +28,23 @@ StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, study
   StudyRun run;
   try {
     const study::StudySpec spec = codec::decode_study(row.spec_json);
-    StoredEvaluations evaluations(store, row.id, coefficient_names(spec));
+    StoredEvaluations evaluations(store, row.id, coefficient_names(spec), cancel);
     study::StudyOptions options;
     options.store = &evaluations;
     options.cancel = &cancel;
     options.grid_runner = &grids;
     const study::StudyResult result = study::run_study(spec, options);
-    if (result.cancelled && !store.study_cancel_requested(row.id)) {
+    if (result.cancelled &&
+        !until_the_store_answers(cancel, [&] { return store.study_cancel_requested(row.id); })) {
       run.interrupted = true;  // the shutdown: the rows stay, the next start resumes
       return run;
     }
     run.outcome.state = result.cancelled ? store::State::Cancelled : store::State::Succeeded;
     run.outcome.result_json = codec::encode_study_result(result);
+  } catch (const StoreAway&) {
+    // Stopped while the database was away: not the study's failure. Its
+    // rows stay; the next claim (here or elsewhere) resumes it.
+    run.interrupted = true;
   } catch (const core::SpecError& e) {
     run.outcome.state = store::State::Failed;
     run.outcome.error = e.what();
