@@ -84,9 +84,25 @@ TEST_F(QueryValues, UnknownParameterIs400NamingIt) {
   expect_400("/api/v1/health?verbose=1", "verbose");
 }
 
+TEST_F(QueryValues, AStudyFilterMustBeAStudysId) {
+  expect_400("/api/v1/sweeps?study=first", "study");
+  Api http = api();
+  for (const char* target : {"/api/v1/sweeps?study=0", "/api/v1/sweeps?study=-3"}) {
+    const Reply r = http.get(target);
+    EXPECT_TRUE(is_error(r, 422, "study")) << "GET " << target << ": " << r.describe();
+  }
+  // A study that does not exist has no grids: an empty page, not an error.
+  const Reply none = http.get("/api/v1/sweeps?study=424242");
+  ASSERT_EQ(none.status, 200) << none.describe();
+  EXPECT_EQ(none.json()["total"], 0);
+  // The users' list holds this fixture's sweep; no study's list does.
+  EXPECT_GE(http.get("/api/v1/sweeps").json()["total"].get<int>(), 1);
+}
+
 TEST_F(QueryValues, DocumentedParametersAreAccepted) {
   expect_200("/api/v1/jobs?state=succeeded&limit=5&offset=0");
   expect_200("/api/v1/sweeps?state=queued&limit=5&offset=0");
+  expect_200("/api/v1/sweeps?study=1&state=running&limit=5&offset=0");
   expect_200("/api/v1/studies?state=queued&limit=5&offset=0");
   expect_200(sweep_url_ + "/results?state=succeeded&mass_ratio=3&target_x=1&target_y=1&schedule=-1"
                           "&limit=10&offset=0&format=csv");

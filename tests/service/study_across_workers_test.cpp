@@ -113,7 +113,8 @@ TEST_F(StudyAcrossWorkers, EvaluationsAreSweepsEveryWorkerRunsAndEqualAnInProces
     }
   }
   EXPECT_EQ(workers.size(), 2u) << "the points of the study's grids ran on one worker only";
-  EXPECT_EQ(store.sweeps(std::nullopt, {}).total, 0u);
+  EXPECT_EQ(service.sweeps(std::nullopt, {}).total, 0u);
+  EXPECT_EQ(service.sweeps(std::nullopt, {}, id).total, sweeps.size()) << "the study's list holds them";
 }
 
 TEST_F(StudyAcrossWorkers, CancellingAStudyStopsItsGridWithinASecond) {

@@ -231,6 +231,34 @@ TEST_P(StoreStudySweeps, TheUsersSweepListAndItsTotalLeaveStudySweepsOut) {
   EXPECT_EQ(past.total, 2u);
 }
 
+TEST_P(StoreStudySweeps, AStudysListHoldsItsGridsOnlyNewestFirstWithItsTotal) {
+  Store& s = store();
+  const std::int64_t study = s.insert_study("{}", 10);
+  const std::int64_t other = s.insert_study("{}", 10);
+  s.insert_sweep("{}", grid_points(2));
+  const std::int64_t a = s.study_sweep(study, "grid-a", "{}", grid_points(2));
+  s.study_sweep(other, "grid-x", "{}", grid_points(2));
+  const std::int64_t b = s.study_sweep(study, "grid-b", "{}", grid_points(2));
+  s.claim_points(b, "w", 1);
+
+  const PageOf<SweepRow> grids = s.sweeps(std::nullopt, Page{}, study);
+  EXPECT_EQ(grids.total, 2u);
+  ASSERT_EQ(grids.items.size(), 2u);
+  EXPECT_EQ(grids.items[0].id, b) << "newest first";
+  EXPECT_EQ(grids.items[1].id, a);
+  for (const SweepRow& row : grids.items) EXPECT_EQ(row.study_id, study);
+  // With a state, and paged: the total stays the filtered one.
+  const PageOf<SweepRow> running = s.sweeps(State::Running, Page{}, study);
+  EXPECT_EQ(running.total, 1u);
+  ASSERT_EQ(running.items.size(), 1u);
+  EXPECT_EQ(running.items[0].id, b);
+  const PageOf<SweepRow> second = s.sweeps(std::nullopt, Page{1, 1}, study);
+  ASSERT_EQ(second.items.size(), 1u);
+  EXPECT_EQ(second.items[0].id, a);
+  EXPECT_EQ(second.total, 2u);
+  EXPECT_EQ(s.sweeps(std::nullopt, Page{}, 999).total, 0u) << "no such study: nothing";
+}
+
 TEST_P(StoreStudySweeps, AQueueLimitDoesNotRefuseItAndItsPointsCountInTheQueue) {
   Store& s = store();
   constexpr std::uint64_t kLimit = 3;

@@ -218,9 +218,10 @@ void ApiServer::Impl::add_job_routes() {
 
 void ApiServer::Impl::add_sweep_routes() {
   router.Post("/api/v1/sweeps", submission([this](const std::string& body, const auto& key) { return service.submit_sweep(body, key); }));
-  router.Get("/api/v1/sweeps", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
+  router.Get("/api/v1/sweeps", guarded({"state", "study", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
-               reply(response, 200, codec::sweeps_document(service.sweeps(query_state(request), page), page));
+               reply(response, 200,
+                     codec::sweeps_document(service.sweeps(query_state(request), page, query_integer(request, "study")), page));
              }));
   router.Get(R"(/api/v1/sweeps/(\d+))", guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
                reply(response, 200, codec::sweep_document(service.sweep(path_id(request))));

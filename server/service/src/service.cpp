@@ -205,8 +205,12 @@ codec::SweepDetail Service::sweep(std::int64_t id) {
 }
 
 store::PageOf<store::SweepRow> Service::sweeps(std::optional<store::State> state,
-                                               store::Page page) {
-  return store_.sweeps(state, page);
+                                               store::Page page,
+                                               std::optional<std::int64_t> study) {
+  if (study && *study < 1) {
+    throw ServiceError(ErrorKind::Invalid, "study: must be a study's id (>= 1)", "study");
+  }
+  return store_.sweeps(state, page, study.value_or(0));
 }
 
 codec::SweepResults Service::sweep_results(std::int64_t id, const store::PointFilter& filter,

@@ -22,6 +22,10 @@ std::int64_t Store::insert_sweep(const std::string& spec_json,
   return *admit_sweep(spec_json, points, std::numeric_limits<std::uint64_t>::max()).id;
 }
 
+PageOf<SweepRow> Store::sweeps(std::optional<State> state, Page page) {
+  return sweeps(state, page, 0);
+}
+
 std::int64_t Store::insert_study(const std::string& spec_json, std::uint64_t maxeval) {
   return *admit_study(spec_json, maxeval, std::numeric_limits<std::uint64_t>::max()).id;
 }

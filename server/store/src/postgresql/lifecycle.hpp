@@ -43,12 +43,17 @@ std::optional<Row> first_row(const Result& result, ReadRow<Row> read) {
 
 Result read_by_id(Connection& connection, const char* table, const char* columns, std::int64_t id);
 
-// Newest first; the page and the total come from one snapshot. `scope`, when
-// given, is a condition every listed row meets (a constant, never user input).
+// Only the rows whose bigint `column` (never user input) equals `value`.
+struct Scope {
+  const char* column = nullptr;  // none: every row
+  std::int64_t value = 0;
+};
+
+// Newest first; the page and the total come from one snapshot.
 template <class Row>
 PageOf<Row> read_page(Connection& connection, const char* table, const char* columns,
                       std::optional<State> state, Page page, ReadRow<Row> read,
-                      const char* scope = nullptr);
+                      Scope scope = {});
 
 // How finish_unit left the unit.
 enum class Finished {
@@ -94,24 +99,32 @@ inline constexpr const char* kLeaseExpiredErrorSql =
 template <class Row>
 PageOf<Row> read_page(Connection& connection, const char* table, const char* columns,
                       std::optional<State> state, Page page, ReadRow<Row> read,
-                      const char* scope) {
+                      Scope scope) {
   Transaction snapshot(connection, Transaction::Mode::Snapshot);
   PageOf<Row> result;
-  std::string where = state ? " WHERE state = $1" : " WHERE $1::text IS NULL";
-  if (scope) where += std::string(" AND ") + scope;
+  const std::string where = state ? " WHERE state = $1" : " WHERE $1::text IS NULL";
+  // The scope's value is the last parameter of each statement.
+  auto scoped = [&](int parameter) {
+    return scope.column ? std::string(" AND ") + scope.column + " = $" + std::to_string(parameter) +
+                              "::bigint"
+                        : std::string();
+  };
   Params params;
   if (state) params.add(std::string(to_string(*state))); else params.add_null();
   constexpr auto kMax = static_cast<std::uint64_t>(INT64_MAX);
   params.add(static_cast<std::int64_t>(page.limit > kMax ? kMax : page.limit))
       .add(static_cast<std::int64_t>(page.offset > kMax ? kMax : page.offset));
+  if (scope.column) params.add(scope.value);
   const Result rows = connection.exec(std::string("SELECT ") + columns + " FROM " + table + where +
+                                          scoped(4) +
                                           " ORDER BY id DESC LIMIT $2::bigint OFFSET $3::bigint",
                                       params);
   for (int i = 0; i < rows.rows(); ++i) result.items.push_back(read(rows, i));
   Params count_params;
   if (state) count_params.add(std::string(to_string(*state))); else count_params.add_null();
-  const Result count =
-      connection.exec(std::string("SELECT COUNT(*) FROM ") + table + where, count_params);
+  if (scope.column) count_params.add(scope.value);
+  const Result count = connection.exec(
+      std::string("SELECT COUNT(*) FROM ") + table + where + scoped(2), count_params);
   result.total = count.uint64(0, 0);
   snapshot.commit();
   return result;

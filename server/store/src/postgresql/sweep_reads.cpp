@@ -79,11 +79,12 @@ std::optional<SweepRow> PostgresStore::sweep(std::int64_t id) {
   });
 }
 
-PageOf<SweepRow> PostgresStore::sweeps(std::optional<State> state, Page page) {
+PageOf<SweepRow> PostgresStore::sweeps(std::optional<State> state, Page page,
+                                       std::int64_t study_id) {
   return impl_->run([&](pg::Connection& connection) {
-    // A study's evaluation grids are its own business (store.hpp, study_sweep).
+    // Users' sweeps (0), or one study's evaluation grids (store.hpp, study_sweep).
     return pg::read_page<SweepRow>(connection, "sweeps", pg::kSweepColumns, state, page,
-                                   pg::read_sweep, "study_id = 0");
+                                   pg::read_sweep, pg::Scope{"study_id", study_id});
   });
 }
 

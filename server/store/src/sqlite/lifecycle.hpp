@@ -66,27 +66,34 @@ std::optional<Row> read_by_id(sqlite::Connection& connection, const char* table,
   return read(*query);
 }
 
+// Only the rows whose integer `column` (never user input) equals `value`.
+struct Scope {
+  const char* column = nullptr;  // none: every row
+  std::int64_t value = 0;
+};
+
 // Newest first, in one read transaction: the page and the total come from
-// the same snapshot. Serves sweeps too (they have id and state). `scope`, when
-// given, is a condition every listed row meets (never user input).
+// the same snapshot. Serves sweeps too (they have id and state).
 template <class Row>
 PageOf<Row> read_page(sqlite::Connection& connection, const char* table, const char* columns,
                       std::optional<State> state, Page page, ReadRow<Row> read,
-                      const char* scope = nullptr) {
+                      Scope scope = {}) {
   sqlite::Transaction snapshot(connection, sqlite::Transaction::Mode::Deferred);
   PageOf<Row> result;
   std::string where = state ? " WHERE state = ?1" : "";
-  if (scope) where += std::string(state ? " AND " : " WHERE ") + scope;
+  if (scope.column) where += std::string(state ? " AND " : " WHERE ") + scope.column + " = ?4";
   {
     auto query = connection.prepare(std::string("SELECT ") + columns + " FROM " + table + where +
                                     " ORDER BY id DESC LIMIT ?2 OFFSET ?3");
     if (state) query->bind(1, to_string(*state));
     query->bind(2, sql_limit(page)).bind(3, sql_offset(page));
+    if (scope.column) query->bind(4, scope.value);
     while (query->step()) result.items.push_back(read(*query));
   }
   {
     auto count = connection.prepare(std::string("SELECT COUNT(*) FROM ") + table + where);
     if (state) count->bind(1, to_string(*state));
+    if (scope.column) count->bind(4, scope.value);
     count->step();
     result.total = count->column_uint64(0);
   }

@@ -148,11 +148,12 @@ std::optional<SweepRow> SqliteStore::sweep(std::int64_t id) {
   return read_by_id<SweepRow>(*connection, "sweeps", kSweepColumns, id, read_sweep);
 }
 
-PageOf<SweepRow> SqliteStore::sweeps(std::optional<State> state, Page page) {
+PageOf<SweepRow> SqliteStore::sweeps(std::optional<State> state, Page page,
+                                     std::int64_t study_id) {
   auto connection = impl_->pool.acquire();
-  // A study's evaluation grids are its own business (store.hpp, study_sweep).
+  // Users' sweeps (0), or one study's evaluation grids (store.hpp, study_sweep).
   return read_page<SweepRow>(*connection, "sweeps", kSweepColumns, state, page, read_sweep,
-                             "study_id = 0");
+                             Scope{"study_id", study_id});
 }
 
 PageOf<PointRow> SqliteStore::points(std::int64_t sweep_id, const PointFilter& filter, Page page) {

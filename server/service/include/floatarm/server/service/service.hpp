@@ -53,7 +53,9 @@ class Service {
   store::JobRow cancel_job(std::int64_t id);
 
   codec::SweepDetail sweep(std::int64_t id);
-  store::PageOf<store::SweepRow> sweeps(std::optional<store::State> state, store::Page page);
+  // Users' sweeps, or with `study` that study's evaluation grids (422 below 1).
+  store::PageOf<store::SweepRow> sweeps(std::optional<store::State> state, store::Page page,
+                                        std::optional<std::int64_t> study = std::nullopt);
   codec::SweepResults sweep_results(std::int64_t id, const store::PointFilter& filter,
                                     store::Page page);
   store::SweepRow cancel_sweep(std::int64_t id);

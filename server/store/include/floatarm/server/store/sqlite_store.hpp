@@ -62,7 +62,8 @@ class SqliteStore final : public Store {
   std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,
                               const std::vector<PointOutcome>& outcomes) override;
   std::optional<SweepRow> sweep(std::int64_t id) override;
-  PageOf<SweepRow> sweeps(std::optional<State> state, Page page) override;
+  using Store::sweeps;
+  PageOf<SweepRow> sweeps(std::optional<State> state, Page page, std::int64_t study_id) override;
   PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter, Page page) override;
   void visit_finished_points(std::int64_t sweep_id,
                              const std::function<void(const PointRow&)>& visit) override;

@@ -156,8 +156,11 @@ class Store {
   virtual std::uint64_t finish_points(std::int64_t sweep_id, const std::string& worker,
                                       const std::vector<PointOutcome>& outcomes) = 0;
   virtual std::optional<SweepRow> sweep(std::int64_t id) = 0;
-  // Newest first: the sweeps users submitted, not the sweeps of studies (study_sweep).
-  virtual PageOf<SweepRow> sweeps(std::optional<State> state, Page page) = 0;
+  // Newest first: with study_id 0 the sweeps users submitted, else the
+  // evaluation grids of that study (study_sweep).
+  virtual PageOf<SweepRow> sweeps(std::optional<State> state, Page page,
+                                  std::int64_t study_id) = 0;
+  PageOf<SweepRow> sweeps(std::optional<State> state, Page page);  // users' sweeps
   virtual PageOf<PointRow> points(std::int64_t sweep_id, const PointFilter& filter,
                                   Page page) = 0;  // index order
   // Succeeded and failed points, index order, one at a time (a sweep's
