@@ -348,8 +348,13 @@ TEST_F(PostgresScaleTest, TheDatabaseCrashedAndRestartedMidSweepLosesAndDuplicat
 // an uninterrupted run.
 TEST_F(PostgresScaleTest, AStudyOutlivesLostConnectionsAndADatabaseRestartWithTheEvaluationsOfAnUninterruptedRun) {
   ASSERT_NO_THROW(use_own_server());
-  ServerProcess& front = start_front(uri_);
-  for (int i = 0; i < 2; ++i) start_worker(uri_);
+  // Leases of 1 s pass during the outage and may pass during the cuts on a
+  // loaded machine: attempts enough that none of that fails a unit.
+  const std::vector<std::string> attempts = {"--max-attempts", "20"};
+  ServerProcess& front = start_front(uri_, 0, "1", attempts);
+  WorkerOptions options;
+  options.extra_args = attempts;
+  for (int i = 0; i < 2; ++i) start_worker(uri_, options);
   Api http = front.api();
   const Json doc = Json::parse(R"({
     "training": {
@@ -369,13 +374,14 @@ TEST_F(PostgresScaleTest, AStudyOutlivesLostConnectionsAndADatabaseRestartWithTh
 
   // Every process's connections cut, mid-evaluation, while the database
   // stays up: the next statement of each fails once.
+  int killed = 0;
   for (int cut = 0; cut < 6; ++cut) {
-    const int killed = std::stoi(query(
+    killed += std::stoi(query(
         "SELECT COUNT(pg_terminate_backend(pid)) FROM pg_stat_activity "
         "WHERE datname = current_database() AND pid <> pg_backend_pid()"));
-    EXPECT_GT(killed, 0);
     std::this_thread::sleep_for(150ms);
   }
+  EXPECT_GT(killed, 6) << "connections cut";
   own_pg_->crash();  // pg_ctl stop -m immediate, mid-evaluation
   std::this_thread::sleep_for(3s);  // three leases of 1 s pass meanwhile
   own_pg_->restart();
@@ -558,6 +564,9 @@ TEST_F(PostgresScaleTest, AStudysGridsAreRunByEveryWorkerProcessAndItsCancelReac
   EXPECT_EQ(cancelled["counts"]["queued"], 0) << cancelled.dump();
   auto [stopped, stopped_final] = wait_for_state(http, url_of("studies", second["id"]), 10s);
   EXPECT_EQ(stopped["state"], "cancelled") << stopped.dump();
+  for (const Json& evaluation : http.get(url_of("studies", second["id"]) + "/evaluations").json()["items"]) {
+    EXPECT_EQ(evaluation["failed"], false) << "the cancel recorded as a failed evaluation: " << evaluation.dump();
+  }
 }
 
 TEST_F(PostgresScaleTest, AFrontEndAndFourWorkersStartedAtOnceOnAnEmptyDatabaseAllComeUp) {

@@ -141,6 +141,30 @@ TEST_F(StudyAcrossWorkers, CancellingAStudyStopsItsGridWithinASecond) {
   EXPECT_GT(grid.counts.cancelled, 300u);
 }
 
+// A cancel written by another process (here: straight into the store, which
+// this process's heartbeat reads only once a second) cancels the grid in
+// flight; the driver sees the grid end that way and stops the study then,
+// instead of recording the cut-short grid as a failed evaluation and asking
+// for the next one.
+TEST_F(StudyAcrossWorkers, ACancelFromAnotherProcessStopsTheStudyWithoutAFailedEvaluation) {
+  ServiceLimits limits;
+  limits.workers = 2;
+  Service service(store, limits);
+  service.start();
+  const std::int64_t id = service.submit_study(study_text(400, 50)).id;
+  ASSERT_TRUE(eventually([&] {
+    const std::vector<store::SweepRow> sweeps = every_sweep(store);
+    return !sweeps.empty() && sweeps.front().counts.succeeded >= 4;
+  }));
+  store.cancel_study(id);  // as another process's front end would
+  ASSERT_TRUE(eventually([&] { return state_of(*store.study(id)) == "cancelled"; }, 10s))
+      << state_of(*store.study(id));
+  for (const store::EvaluationRow& evaluation : store.evaluations(id)) {
+    EXPECT_FALSE(evaluation.failed) << "evaluation " << evaluation.index << ": " << evaluation.message;
+  }
+  EXPECT_EQ(every_sweep(store).size(), 1u) << "no grid asked for after the cancel";
+}
+
 TEST_F(StudyAcrossWorkers, AStudyInterruptedMidGridResumesWithoutRunningAPointTwice) {
   const std::string text = study_text(60, 6);
   std::uint64_t done_before = 0;

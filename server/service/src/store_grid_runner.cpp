@@ -28,11 +28,13 @@ void sleep_unless_cancelled(std::chrono::milliseconds wait, const study::Cancell
 }  // namespace
 
 StoreGridRunner::StoreGridRunner(store::Store& store, std::int64_t study_id,
-                                 RunSomePoints run_some_points, Announce announce)
+                                 RunSomePoints run_some_points, Announce announce,
+                                 StopStudy stop_study)
     : store_(store),
       study_id_(study_id),
       run_some_points_(std::move(run_some_points)),
-      announce_(std::move(announce)) {}
+      announce_(std::move(announce)),
+      stop_study_(std::move(stop_study)) {}
 
 study::SweepResult StoreGridRunner::run(const study::SweepGrid& grid,
                                         const study::CancellationToken& cancel) {
@@ -64,6 +66,7 @@ study::SweepResult StoreGridRunner::run(const study::SweepGrid& grid,
   if (row->state == store::State::Cancelled || row->counts.cancelled > 0) {
     if (cancel.cancelled() ||
         until_the_store_answers(cancel, [&] { return store_.study_cancel_requested(study_id_); })) {
+      stop_study_();  // the study's cancel cut the grid short: the study stops here
       result.cancelled = true;
       return result;
     }

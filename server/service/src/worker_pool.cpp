@@ -385,7 +385,7 @@ void WorkerPool::run_study(const store::StudyRow& study) {
           run_points(sweep_id, points, claim.worker);
           return true;
         },
-        [this] { notify(); });
+        [this] { notify(); }, [&running] { running.cancel(); });
     run = run_stored_study(store_, study, grids, running.token());
   }
   if (run.interrupted) {

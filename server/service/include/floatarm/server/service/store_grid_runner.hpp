@@ -32,9 +32,14 @@ class StoreGridRunner final : public study::GridRunner {
   // Said after a grid's sweep is stored (wakes this process's idle workers;
   // other processes hear of it from the store's notifications or polling).
   using Announce = std::function<void()>;
+  // Sets the study's stop token: called when the grid ended because the
+  // study's cancel was requested through another process, before this
+  // process's heartbeat has told the token, so the study stops now instead
+  // of recording the cut-short grid as a failed evaluation.
+  using StopStudy = std::function<void()>;
 
   StoreGridRunner(store::Store& store, std::int64_t study_id, RunSomePoints run_some_points,
-                  Announce announce);
+                  Announce announce, StopStudy stop_study);
 
   // Throws when the grid's sweep ended cancelled while the study was not
   // (someone cancelled that sweep alone): an evaluation without its points.
@@ -46,6 +51,7 @@ class StoreGridRunner final : public study::GridRunner {
   std::int64_t study_id_;
   RunSomePoints run_some_points_;
   Announce announce_;
+  StopStudy stop_study_;
 };
 
 }  // namespace floatarm::server::service
