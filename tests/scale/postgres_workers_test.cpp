@@ -364,13 +364,8 @@ TEST_F(PostgresScaleTest, AStudyOutlivesLostConnectionsAndADatabaseRestartWithTh
     "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
     "optimizer": {"algorithm": "BOBYQA", "maxeval": 40}
   })");
-  const Json accepted = submit(http, "/api/v1/studies", doc.dump());
-  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
-  const std::string url = url_of("studies", accepted["id"]);
-  auto [some, started] = poll_until(
-      [&] { return http.get(url + "/evaluations").json(); },
-      [](const Json& p) { return p["items"].is_array() && p["items"].size() >= 3; }, 60s, 5ms);
-  ASSERT_TRUE(started) << some.dump();
+  const std::string url = submit_study_until(http, doc, 3);
+  ASSERT_FALSE(url.empty());
 
   // Every process's connections cut, mid-evaluation, while the database
   // stays up: the next statement of each fails once.
@@ -398,17 +393,7 @@ TEST_F(PostgresScaleTest, AStudyOutlivesLostConnectionsAndADatabaseRestartWithTh
     EXPECT_EQ(items[i]["index"], i);
     EXPECT_EQ(items[i]["failed"], false) << "evaluation " << i << ": " << items[i].dump();
   }
-  const fs::path file = write("study.json", doc.dump());
-  const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(), file.string()});
-  ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  const Json expected = Json::parse(read_file(dir_ / "cli.json"));
-  ASSERT_EQ(expected["evaluation_records"].size(), items.size());
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"]) << "evaluation " << i;
-  }
-  ASSERT_TRUE(study["best"].is_object()) << study.dump();
-  EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
-  EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
+  expect_an_uninterrupted_runs(doc, study, items);
 }
 
 TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSameEvaluations) {
@@ -424,13 +409,8 @@ TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSame
     "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
     "optimizer": {"algorithm": "BOBYQA", "maxeval": 24}
   })");
-  const Json accepted = submit(http, "/api/v1/studies", doc.dump());
-  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
-  const std::string url = url_of("studies", accepted["id"]);
-  auto [some, started] = poll_until(
-      [&] { return http.get(url + "/evaluations").json(); },
-      [](const Json& p) { return p["items"].is_array() && p["items"].size() >= 3; }, 60s, 5ms);
-  ASSERT_TRUE(started) << some.dump();
+  const std::string url = submit_study_until(http, doc, 3);
+  ASSERT_FALSE(url.empty());
   const Json running = http.get(url).json();
   EXPECT_TRUE(running["worker"].is_string() && first.owns(running["worker"].get<std::string>()))
       << "the first worker drives the study: " << running.dump();
@@ -461,18 +441,9 @@ TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSame
   EXPECT_EQ(study["result"]["discarded"], 0) << study["result"].dump();
 
   // The same evaluations and the same best point as an uninterrupted run.
-  const fs::path file = write("study.json", doc.dump());
-  const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(), file.string()});
-  ASSERT_EQ(cli.exit_code, 0) << cli.err;
-  const Json expected = Json::parse(read_file(dir_ / "cli.json"));
-  ASSERT_EQ(expected["evaluation_records"].size(), items.size());
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"]) << "evaluation " << i;
-  }
-  ASSERT_TRUE(study["best"].is_object()) << study.dump();
-  EXPECT_EQ(study["best"]["index"], expected["best"]["index"]) << study["best"].dump();
-  EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
-  EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
+  expect_an_uninterrupted_runs(doc, study, items);
+  if (HasFatalFailure()) return;
+  EXPECT_EQ(study["best"]["index"], Json::parse(read_file(dir_ / "cli.json"))["best"]["index"]) << study["best"].dump();
 }
 
 // The ids of every sweep, users' and studies' (GET /sweeps lists users'

@@ -163,6 +163,36 @@ class ScaleTest : public ApiTest {
     return url_of("sweeps", accepted["id"]);
   }
 
+  // POSTs the study and waits until it has recorded `evaluations`; its url
+  // (empty on a failure, which is recorded: check HasFatalFailure).
+  std::string submit_study_until(Api& http, const Json& doc, std::size_t evaluations) {
+    const Json accepted = submit(http, "/api/v1/studies", doc.dump());
+    EXPECT_TRUE(accepted.contains("id")) << accepted.dump();
+    if (!accepted.contains("id")) return "";
+    const std::string url = url_of("studies", accepted["id"]);
+    auto [some, started] = poll_until(
+        [&] { return http.get(url + "/evaluations").json(); },
+        [&](const Json& p) { return p["items"].is_array() && p["items"].size() >= evaluations; }, 60s, 5ms);
+    EXPECT_TRUE(started) << some.dump();
+    return started ? url : "";
+  }
+
+  // The study's evaluations (`items`) and best point are those of the same
+  // document run once, uninterrupted, by `floatarm study` in this process.
+  void expect_an_uninterrupted_runs(const Json& doc, const Json& study, const Json& items) {
+    const fs::path file = write("study.json", doc.dump());
+    const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(), file.string()});
+    ASSERT_EQ(cli.exit_code, 0) << cli.err;
+    const Json expected = Json::parse(read_file(dir_ / "cli.json"));
+    ASSERT_EQ(expected["evaluation_records"].size(), items.size());
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"]) << "evaluation " << i;
+    }
+    ASSERT_TRUE(study["best"].is_object()) << study.dump();
+    EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
+    EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
+  }
+
   // GET url until `done` points of it are done; returns the sweep.
   Json wait_until_done(Api& http, const std::string& url, int done, std::chrono::milliseconds timeout = 60s) {
     auto [sweep, reached] = poll_until(

@@ -14,6 +14,7 @@
 #include "floatarm/server/service/service.hpp"
 #include "floatarm/server/service/service_error.hpp"
 #include "floatarm/server/store/sqlite_store.hpp"
+#include "eventually.hpp"
 #include "temp_folder.hpp"
 
 namespace floatarm::server::service {
@@ -22,15 +23,7 @@ namespace {
 using codec::Json;
 using namespace std::chrono_literals;
 
-// Polls `done` for at most `timeout`; false when it never held.
-bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout = 60s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (done()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return done();
-}
+using floatarm::testing::eventually;
 
 // n targets on a line in front of the paper's arm, short movements.
 std::string line_sweep(int n) {

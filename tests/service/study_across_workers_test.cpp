@@ -18,6 +18,7 @@
 #include "floatarm/server/service/service.hpp"
 #include "floatarm/server/store/sqlite_store.hpp"
 #include "floatarm/study/study.hpp"
+#include "eventually.hpp"
 #include "temp_folder.hpp"
 
 namespace floatarm::server::service {
@@ -26,13 +27,9 @@ namespace {
 using codec::Json;
 using namespace std::chrono_literals;
 
+// Polled every 5 ms: a cancel's timing is measured with it.
 bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout = 60s) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (done()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return done();
+  return floatarm::testing::eventually(done, timeout, 5ms);
 }
 
 // A training grid of `targets` points in front of the paper's arm, two coefficients.
@@ -64,15 +61,26 @@ std::string state_of(const store::StudyRow& row) { return std::string(store::to_
 
 class StudyAcrossWorkers : public ::testing::Test {
  protected:
+  static ServiceLimits two_workers() {
+    ServiceLimits limits;
+    limits.workers = 2;
+    return limits;
+  }
+  // Waits until the study's first grid has `points` points done.
+  bool first_grid_has_run(std::uint64_t points) {
+    return eventually([&] {
+      const std::vector<store::SweepRow> sweeps = every_sweep(store);
+      return !sweeps.empty() && sweeps.front().counts.succeeded >= points;
+    });
+  }
+
   floatarm::testing::TempFolder folder{"floatarm-study-across-workers"};
   store::SqliteStore store{folder.file("floatarm.db")};
 };
 
 TEST_F(StudyAcrossWorkers, EvaluationsAreSweepsEveryWorkerRunsAndEqualAnInProcessStudy) {
   const std::string text = study_text(8, 10);
-  ServiceLimits limits;
-  limits.workers = 2;
-  Service service(store, limits);
+  Service service(store, two_workers());
   service.start();
   const std::int64_t id = service.submit_study(text).id;
   ASSERT_TRUE(eventually([&] { return state_of(*store.study(id)) == "succeeded"; }, 120s));
@@ -118,15 +126,10 @@ TEST_F(StudyAcrossWorkers, EvaluationsAreSweepsEveryWorkerRunsAndEqualAnInProces
 }
 
 TEST_F(StudyAcrossWorkers, CancellingAStudyStopsItsGridWithinASecond) {
-  ServiceLimits limits;
-  limits.workers = 2;
-  Service service(store, limits);
+  Service service(store, two_workers());
   service.start();
   const std::int64_t id = service.submit_study(study_text(400, 50)).id;
-  ASSERT_TRUE(eventually([&] {
-    const std::vector<store::SweepRow> sweeps = every_sweep(store);
-    return !sweeps.empty() && sweeps.front().counts.succeeded >= 4;
-  }));
+  ASSERT_TRUE(first_grid_has_run(4));
   const auto asked = std::chrono::steady_clock::now();
   service.cancel_study(id);
   ASSERT_TRUE(eventually([&] {
@@ -148,15 +151,10 @@ TEST_F(StudyAcrossWorkers, CancellingAStudyStopsItsGridWithinASecond) {
 // instead of recording the cut-short grid as a failed evaluation and asking
 // for the next one.
 TEST_F(StudyAcrossWorkers, ACancelFromAnotherProcessStopsTheStudyWithoutAFailedEvaluation) {
-  ServiceLimits limits;
-  limits.workers = 2;
-  Service service(store, limits);
+  Service service(store, two_workers());
   service.start();
   const std::int64_t id = service.submit_study(study_text(400, 50)).id;
-  ASSERT_TRUE(eventually([&] {
-    const std::vector<store::SweepRow> sweeps = every_sweep(store);
-    return !sweeps.empty() && sweeps.front().counts.succeeded >= 4;
-  }));
+  ASSERT_TRUE(first_grid_has_run(4));
   store.cancel_study(id);  // as another process's front end would
   ASSERT_TRUE(eventually([&] { return state_of(*store.study(id)) == "cancelled"; }, 10s))
       << state_of(*store.study(id));
@@ -170,25 +168,17 @@ TEST_F(StudyAcrossWorkers, AStudyInterruptedMidGridResumesWithoutRunningAPointTw
   const std::string text = study_text(60, 6);
   std::uint64_t done_before = 0;
   {
-    ServiceLimits limits;
-    limits.workers = 2;
-    Service service(store, limits);
+    Service service(store, two_workers());
     service.start();
     const std::int64_t id = service.submit_study(text).id;
-    // Stopped in the middle of its first grid.
-    ASSERT_TRUE(eventually([&] {
-      const std::vector<store::SweepRow> sweeps = every_sweep(store);
-      return !sweeps.empty() && sweeps.front().counts.succeeded >= 10;
-    }));
+    ASSERT_TRUE(first_grid_has_run(10));  // stopped in the middle of its first grid
     service.stop();
     ASSERT_EQ(state_of(*store.study(id)), "queued");
     done_before = every_sweep(store).front().counts.succeeded;
     ASSERT_LT(done_before, 60u);
   }
   // Another service (process) on the same store takes the study over.
-  ServiceLimits limits;
-  limits.workers = 2;
-  Service service(store, limits);
+  Service service(store, two_workers());
   service.start();
   ASSERT_TRUE(eventually([&] { return state_of(*store.study(1)) == "succeeded"; }, 120s));
   service.stop();

@@ -12,26 +12,13 @@
 #include <vector>
 
 #include "floatarm/server/store/store.hpp"
-#include "postgres_server.hpp"
+#include "postgres_database_test.hpp"
 #include "store_test_support.hpp"
 
 namespace floatarm::server::store {
 namespace {
 
-class PostgresClaimPlan : public ::testing::Test {
- protected:
-  void SetUp() override {
-    FLOATARM_POSTGRES_OR_SKIP(server_);
-    database_ = std::make_unique<floatarm::testing::TestDatabase>(
-        *server_, floatarm::testing::current_test_hint());
-  }
-  void TearDown() override { database_.reset(); }
-
-  std::string query(const std::string& sql) { return server_->query_value(database_->name(), sql); }
-
-  floatarm::testing::PostgresServer* server_ = nullptr;
-  std::unique_ptr<floatarm::testing::TestDatabase> database_;
-};
+using PostgresClaimPlan = testing::PostgresDatabaseTest;
 
 std::vector<NewPoint> many_points(std::uint64_t n) {
   std::vector<NewPoint> points(n);
@@ -48,7 +35,7 @@ TEST_F(PostgresClaimPlan, ALargeSweepIsCountedByThePlannerAndClaimedThroughTheIn
   // The claim's point scan as a prepared statement's generic plan (the
   // sweep a parameter, as the store runs it after five executions): the
   // queued index in order, no sort of the whole queue.
-  server_->exec(database_->name(), R"sql(
+  exec(R"sql(
 CREATE FUNCTION claim_plan(sweep bigint) RETURNS text LANGUAGE plpgsql AS $$
 DECLARE line text; plan text := '';
 BEGIN

@@ -10,27 +10,13 @@
 
 #include "floatarm/server/store/store.hpp"
 #include "migrations.hpp"
-#include "postgres_server.hpp"
+#include "postgres_database_test.hpp"
 #include "store_test_support.hpp"
 
 namespace floatarm::server::store {
 namespace {
 
-class PostgresMigrations : public ::testing::Test {
- protected:
-  void SetUp() override {
-    FLOATARM_POSTGRES_OR_SKIP(server_);
-    database_ = std::make_unique<floatarm::testing::TestDatabase>(
-        *server_, floatarm::testing::current_test_hint());
-  }
-  void TearDown() override { database_.reset(); }
-
-  void exec(const std::string& sql) { server_->exec(database_->name(), sql); }
-  std::string query(const std::string& sql) { return server_->query_value(database_->name(), sql); }
-
-  floatarm::testing::PostgresServer* server_ = nullptr;
-  std::unique_ptr<floatarm::testing::TestDatabase> database_;
-};
+using PostgresMigrations = testing::PostgresDatabaseTest;
 
 TEST_F(PostgresMigrations, AVersionFourDatabaseKeepsItsSweepsAsUsersSweeps) {
   open_store(database_->conninfo());  // the latest schema
