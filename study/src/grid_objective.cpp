@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <variant>
 
 #include "floatarm/core/spec_error.hpp"
+#include "floatarm/core/update_schedule.hpp"
 #include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
@@ -29,17 +32,38 @@ const char* to_string(ErrorMeasure measure) {
   return measure == ErrorMeasure::FirstMovement ? "first_movement" : "final";
 }
 
-ObjectiveValue grid_objective_value(const ObjectiveSpec& spec,
+namespace {
+
+// c_f (eq 47) of a point's first movement when its schedule is the heuristic;
+// NaN otherwise. The controller's own R_M: the scenario's estimate, else the model's.
+double first_movement_c_f(const SweepGrid& grid, const PointResult& p) {
+  if (p.failed || p.result.movements.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double delta_e = p.result.movements.front().delta_e_percent;
+  const core::ScenarioSpec scenario = grid.scenario(p.point);
+  const auto* heuristic = std::get_if<core::HeuristicUpdates>(&scenario.schedule);
+  if (heuristic == nullptr || !std::isfinite(delta_e)) return std::numeric_limits<double>::quiet_NaN();
+  const double mass_ratio =
+      scenario.mass_ratio_estimate > 0.0 ? scenario.mass_ratio_estimate : p.point.mass_ratio;
+  return core::heuristic_sequence(mass_ratio, std::clamp(delta_e, 0.0, 200.0),
+                                  heuristic->coefficients, heuristic->negative_shift)
+      .c_f_percent;
+}
+
+}  // namespace
+
+ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& grid,
                                     const std::vector<PointResult>& points) {
   ObjectiveValue out;
   ObjectiveComponents& c = out.components;
-  std::vector<double> errors, updates, energy, servos;
+  std::vector<double> first_errors, final_errors, updates, energy, servos, displacement, rotation;
+  std::vector<double> c_f;
   std::string first_failure;
   for (const PointResult& p : points) {
     ++c.points;
     if (p.failed) {
       ++c.failed_points;
-      errors.push_back(spec.failed_point_error_m);
+      first_errors.push_back(spec.failed_point_error_m);
+      final_errors.push_back(spec.failed_point_error_m);
       if (first_failure.empty()) first_failure = p.error;
       continue;
     }
@@ -49,22 +73,38 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec,
                             std::isfinite(r.movements.front().error_m);
     if (!first_done) ++c.unfinished_points;
     // e_i: ACC_e after movement 1, or where the run stopped when movement 1 ended early.
-    double e = spec.error == ErrorMeasure::FirstMovement && first_done ? r.movements.front().error_m
-                                                                       : r.final_error_m;
-    if (!std::isfinite(e)) e = spec.failed_point_error_m;
-    errors.push_back(e);
+    const auto finite_or_penalty = [&](double e) { return std::isfinite(e) ? e : spec.failed_point_error_m; };
+    first_errors.push_back(finite_or_penalty(first_done ? r.movements.front().error_m : r.final_error_m));
+    final_errors.push_back(finite_or_penalty(r.final_error_m));
     updates.push_back(r.num_updates);
     energy.push_back(r.energy_J);
     servos.push_back(r.servos());
+    displacement.push_back(r.base.final_displacement_m);
+    rotation.push_back(r.base.final_rotation_rad);
+    if (const double cf = first_movement_c_f(grid, p); std::isfinite(cf)) c_f.push_back(cf);
   }
   if (c.points == 0) throw std::runtime_error("the grid has no points");
   if (c.failed_points == c.points) {
     throw std::runtime_error("every point of the grid failed; the first: " + first_failure);
   }
+  const std::vector<double>& errors = spec.error == ErrorMeasure::FirstMovement ? first_errors : final_errors;
   c.error_m = statistic(errors, spec.statistic);
+  c.first_error_mean_m = statistic(first_errors, Statistic::Mean);
+  c.first_error_p90_m = statistic(first_errors, Statistic::P90);
+  c.first_error_max_m = statistic(first_errors, Statistic::Max);
+  c.final_error_mean_m = statistic(final_errors, Statistic::Mean);
   c.mean_num_updates = mean(updates);
+  c.max_num_updates = *std::max_element(updates.begin(), updates.end());
   c.mean_energy_J = mean(energy);
   c.mean_servos = mean(servos);
+  c.mean_base_displacement_m = mean(displacement);
+  c.mean_base_rotation_rad = mean(rotation);
+  if (!c_f.empty()) {
+    c.min_c_f_percent = *std::min_element(c_f.begin(), c_f.end());
+    c.linear_fallback_share =
+        static_cast<double>(std::count_if(c_f.begin(), c_f.end(), [](double v) { return v <= 0.0; })) /
+        static_cast<double>(c_f.size());
+  }
   out.value = c.error_m + spec.num_updates_weight_m * c.mean_num_updates +
               spec.energy_weight_m_per_J * c.mean_energy_J + spec.servos_weight_m * c.mean_servos;
   return out;
@@ -84,7 +124,7 @@ ObjectiveValue GridObjective::evaluate(const CoefficientValues& coefficients,
   if (options_.runner) {
     const SweepResult result = options_.runner->run(grid, cancel);
     if (result.cancelled) throw std::runtime_error("cancelled");
-    return grid_objective_value(spec_, result.points);
+    return grid_objective_value(spec_, grid, result.points);
   }
   SweepOptions options;
   options.threads = options_.threads;
@@ -93,7 +133,7 @@ ObjectiveValue GridObjective::evaluate(const CoefficientValues& coefficients,
   options.cancel = &cancel;
   SweepResult result = run_sweep(grid, options);
   if (result.cancelled) throw std::runtime_error("cancelled");
-  return grid_objective_value(spec_, result.points);
+  return grid_objective_value(spec_, grid, result.points);
 }
 
 }  // namespace floatarm::study

@@ -54,7 +54,7 @@ GridRun run_grid(SweepSpec sweep, const CoefficientValues& values, const Objecti
   GridRun run;
   run.aggregates = aggregate(grid, result.points);
   try {
-    run.objective = grid_objective_value(objective, result.points);
+    run.objective = grid_objective_value(objective, grid, result.points);
   } catch (const std::exception&) {
     run.objective.value = kNaN;
   }

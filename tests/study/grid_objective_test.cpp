@@ -112,3 +112,61 @@ TEST(GridObjective, BadSpecsNameTheField) {
 
 }  // namespace
 }  // namespace floatarm::study
+
+namespace floatarm::study {
+namespace {
+
+// c_f by hand from eqs 43–47 (docs/update-schedule.md): T_u = k_T · T_u,base,
+// clamped to T_last, and c_f = c0 + (T_u − c1).
+double c_f_by_hand(const core::HeuristicCoefficients& c, double mass_ratio, double delta_e_percent) {
+  const double t_u_base = c.a0 + c.a1 * (1.0 - std::pow(2.0, -mass_ratio / c.a2));  // eq 43
+  const double k_t = c.k0 - c.k1 * delta_e_percent;                                 // eq 44
+  const double t_u = std::min(k_t * t_u_base, c.t_last);                            // eq 45
+  return c.c0 + (t_u - c.c1);                                                       // eq 47
+}
+
+// Every metric of the evaluation vector against the scenarios run one by one.
+TEST(GridObjective, TheEvaluationVectorIsEveryMetricOfTheGrid) {
+  const CoefficientValues c = {{Coefficient::C0, 1.0}, {Coefficient::C1, 85.0}};  // c_f < 0: eq 46's fallback
+  const std::vector<core::ScenarioResult> direct = run_directly(c);
+  GridObjective objective(testing::tiny_sweep(), ObjectiveSpec{});
+  const ObjectiveComponents v = objective.evaluate(c, kNever).components;
+  ASSERT_EQ(direct.size(), 2u);
+  const double e0 = direct[0].movements[0].error_m, e1 = direct[1].movements[0].error_m;
+  EXPECT_DOUBLE_EQ(v.first_error_mean_m, (e0 + e1) / 2.0);
+  EXPECT_DOUBLE_EQ(v.first_error_max_m, std::max(e0, e1));
+  EXPECT_DOUBLE_EQ(v.first_error_p90_m, std::min(e0, e1) + 0.9 * std::abs(e1 - e0));  // h = 0.9
+  EXPECT_DOUBLE_EQ(v.final_error_mean_m, (direct[0].final_error_m + direct[1].final_error_m) / 2.0);
+  EXPECT_EQ(v.max_num_updates, std::max(direct[0].num_updates, direct[1].num_updates));
+  EXPECT_DOUBLE_EQ(v.mean_base_displacement_m,
+                   (direct[0].base.final_displacement_m + direct[1].base.final_displacement_m) / 2.0);
+  EXPECT_DOUBLE_EQ(v.mean_base_rotation_rad,
+                   (direct[0].base.final_rotation_rad + direct[1].base.final_rotation_rad) / 2.0);
+  EXPECT_GT(v.mean_base_displacement_m, 0.0);  // the base moves when the arm does
+
+  core::HeuristicCoefficients coefficients;
+  coefficients.c0 = 1.0;
+  coefficients.c1 = 85.0;
+  const double cf0 = c_f_by_hand(coefficients, 3.0, direct[0].movements[0].delta_e_percent);
+  const double cf1 = c_f_by_hand(coefficients, 3.0, direct[1].movements[0].delta_e_percent);
+  EXPECT_NEAR(v.min_c_f_percent, std::min(cf0, cf1), 1e-9);
+  EXPECT_DOUBLE_EQ(v.linear_fallback_share, ((cf0 <= 0.0) + (cf1 <= 0.0)) / 2.0);
+  EXPECT_GT(v.linear_fallback_share, 0.0);
+  // The paper's coefficients keep c_f > 0 on this grid.
+  const ObjectiveComponents paper = objective.evaluate({}, kNever).components;
+  EXPECT_GT(paper.min_c_f_percent, 0.0);
+  EXPECT_EQ(paper.linear_fallback_share, 0.0);
+}
+
+// A grid without the heuristic schedule has no c_f.
+TEST(GridObjective, NoHeuristicScheduleNoCf) {
+  SweepSpec sweep = testing::tiny_sweep();
+  sweep.base.schedule = core::FixedUpdates{};
+  const ObjectiveComponents v = GridObjective(sweep, ObjectiveSpec{}).evaluate({}, kNever).components;
+  EXPECT_TRUE(std::isnan(v.min_c_f_percent));
+  EXPECT_EQ(v.linear_fallback_share, 0.0);
+  EXPECT_FALSE(std::isnan(v.first_error_mean_m));
+}
+
+}  // namespace
+}  // namespace floatarm::study

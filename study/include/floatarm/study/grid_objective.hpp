@@ -41,8 +41,10 @@ void validate(const ObjectiveSpec& spec, const std::string& path = "objective");
 
 const char* to_string(ErrorMeasure measure);
 
-// J and its components for finished points (pure: used by GridObjective and reports).
-ObjectiveValue grid_objective_value(const ObjectiveSpec& spec,
+// J and every component (the evaluation vector) for finished points of `grid`
+// (pure: used by GridObjective and reports). The grid gives each point's
+// schedule, for c_f.
+ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& grid,
                                     const std::vector<PointResult>& points);
 
 struct GridObjectiveOptions {

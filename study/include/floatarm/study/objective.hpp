@@ -13,13 +13,26 @@
 
 namespace floatarm::study {
 
-// The parts of an objective value (for the grid objective; a synthetic
-// objective leaves the ones it has no use for at their defaults).
+// The parts of an objective value, the evaluation vector (issue 14 §3, named
+// in metrics.hpp). The grid objective fills every one; a synthetic objective
+// leaves the ones it has no use for at their defaults. The error statistics
+// are over every point's e_i (grid_objective.hpp: a failed point counts with
+// the penalty); the means over the points that ran.
 struct ObjectiveComponents {
-  double error_m = std::numeric_limits<double>::quiet_NaN();  // the statistic of the error
-  double mean_num_updates = 0.0;                              // NUM_u over the points that ran
-  double mean_energy_J = 0.0;                                 // EN_j
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double error_m = kNaN;  // the objective's own statistic of the error
+  double first_error_mean_m = kNaN;
+  double first_error_p90_m = kNaN;
+  double first_error_max_m = kNaN;
+  double final_error_mean_m = kNaN;
+  double mean_num_updates = 0.0;  // NUM_u
+  double max_num_updates = 0.0;
+  double mean_energy_J = 0.0;  // EN_j
   double mean_servos = 0.0;
+  double mean_base_displacement_m = 0.0;
+  double mean_base_rotation_rad = 0.0;
+  double min_c_f_percent = kNaN;      // eq 47 over heuristic first movements; NaN when none
+  double linear_fallback_share = 0.0;  // of those, the share with c_f <= 0
   std::uint64_t points = 0;
   std::uint64_t failed_points = 0;      // the run threw: penalty error
   std::uint64_t unfinished_points = 0;  // the first movement ended early
