@@ -20,20 +20,34 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 
 EvaluationRecorder::EvaluationRecorder(std::vector<Coefficient> names, Objective& objective,
                                        EvaluationStore& store, StudyObserver* observer,
-                                       const CancellationToken& cancel, double failed_objective)
+                                       const CancellationToken& cancel, double failed_objective,
+                                       const ConstraintSet& constraints)
     : names_(std::move(names)),
       objective_(objective),
       store_(store),
       observer_(observer),
       cancel_(cancel),
       failed_objective_(failed_objective),
+      constraints_(constraints),
+      last_violations_(constraints.penalties(failed_objective)),
       stored_(store.load()) {}
+
+// g_j from the components (a stored record's too: they round-trip exactly, and
+// the thresholds are the same, so a replay gives the optimiser the same values).
+void EvaluationRecorder::set_violations(EvaluationRecord& record) const {
+  record.constraint_violations = record.failed ? constraints_.penalties(failed_objective_)
+                                               : constraints_.violations(record.components, failed_objective_);
+  record.feasible = constraints_.feasible(record.constraint_violations);
+}
 
 void EvaluationRecorder::account(const EvaluationRecord& record) {
   ++evaluations_;
   if (record.failed) ++failed_;
+  const bool feasible = record.feasible;
+  if (!record.failed && !feasible) ++infeasible_;
+  last_violations_ = record.constraint_violations;
   // Strictly lower: on a tie the earlier evaluation stays the best.
-  if (!record.failed && (!best_ || record.objective < best_->objective)) best_ = record;
+  if (!record.failed && feasible && (!best_ || record.objective < best_->objective)) best_ = record;
   ++next_index_;
   if (observer_ != nullptr) observer_->on_evaluation(record, best_ ? &*best_ : nullptr);
 }
@@ -44,10 +58,11 @@ bool EvaluationRecorder::replay(const std::vector<double>& x, int phase, double&
     replaying_ = false;
     return false;
   }
-  const EvaluationRecord& stored = stored_[next_index_];
+  EvaluationRecord& stored = stored_[next_index_];
   if (stored.phase == phase && same_bits(stored.coefficients, x)) {
     ++replayed_;
     value = stored.objective;
+    set_violations(stored);
     account(stored);
     return true;
   }
@@ -62,6 +77,7 @@ bool EvaluationRecorder::replay(const std::vector<double>& x, int phase, double&
 double EvaluationRecorder::evaluate(const double* x, int phase) {
   if (cancel_.cancelled()) {
     cancelled_ = true;
+    last_violations_ = constraints_.penalties(failed_objective_);
     return failed_objective_;
   }
   EvaluationRecord record;
@@ -95,9 +111,11 @@ double EvaluationRecorder::evaluate(const double* x, int phase) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (cancel_.cancelled()) {  // interrupted: not a real evaluation, not recorded
     cancelled_ = true;
+    last_violations_ = constraints_.penalties(failed_objective_);
     return failed_objective_;
   }
   if (record.failed) record.objective = failed_objective_;
+  set_violations(record);
   store_.append(record);
   account(record);
   return record.objective;

@@ -56,18 +56,24 @@ bool is_stochastic(Algorithm algorithm) { return info(algorithm).stochastic; }
 
 int min_dimension(Algorithm algorithm) { return info(algorithm).min_dimension; }
 
+bool handles_constraints(Algorithm algorithm) { return info(algorithm).constraints; }
+
+bool runs_local(Algorithm algorithm) { return info(algorithm).runs_local; }
+
 void validate(const OptimizerSpec& spec, int dimension, const std::string& path) {
   check_dimension(spec.algorithm, dimension, path + ".algorithm");
   validate(spec.stopping, path + ".stopping", true);
-  if (spec.algorithm == Algorithm::Mlsl) {
-    if (is_global(spec.local_algorithm)) {
+  if (runs_local(spec.algorithm)) {
+    if (is_global(spec.local_algorithm) || runs_local(spec.local_algorithm)) {
       throw SpecError(path + ".local_algorithm", "must be a local algorithm");
     }
     check_dimension(spec.local_algorithm, dimension, path + ".local_algorithm");
     validate(spec.local_stopping, path + ".local_stopping", false);
   }
   if (spec.polish) {
-    if (is_global(*spec.polish)) throw SpecError(path + ".polish", "must be a local algorithm");
+    if (is_global(*spec.polish) || runs_local(*spec.polish)) {
+      throw SpecError(path + ".polish", "must be a local algorithm");
+    }
     check_dimension(*spec.polish, dimension, path + ".polish");
     validate(spec.polish_stopping, path + ".polish_stopping", true);
   }

@@ -1,10 +1,10 @@
 #include "floatarm/study/study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <memory>
-#include <nlopt.hpp>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -12,93 +12,43 @@
 #include "evaluation_recorder.hpp"
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/field_registry.hpp"
+#include "floatarm/study/optimizer.hpp"
 
 namespace floatarm::study {
 namespace {
 
 using core::SpecError;
 
-// NLopt's algorithm by its own name in the table (AlgorithmInfo::nlopt).
-nlopt::algorithm nlopt_algorithm(Algorithm algorithm) {
-  const std::string name(info(algorithm).nlopt);
-  const int code = nlopt_algorithm_from_string(name.c_str());
-  if (code < 0) throw std::logic_error("NLopt has no algorithm named " + name);
-  return static_cast<nlopt::algorithm>(code);
-}
+// The recorder as the optimiser's problem, in one phase (main run or polish).
+class RecordedProblem final : public Problem {
+ public:
+  RecordedProblem(detail::EvaluationRecorder& recorder, int phase) : recorder_(recorder), phase_(phase) {}
 
-void set_stopping(nlopt::opt& opt, const StoppingCriteria& s) {
-  if (s.max_evaluations > 0) opt.set_maxeval(s.max_evaluations);
-  if (s.max_time_s > 0.0) opt.set_maxtime(s.max_time_s);
-  if (s.ftol_rel > 0.0) opt.set_ftol_rel(s.ftol_rel);
-  if (s.xtol_rel > 0.0) opt.set_xtol_rel(s.xtol_rel);
-}
-
-// What the NLopt callback needs.
-struct Callback {
-  detail::EvaluationRecorder* recorder;
-  nlopt::opt* opt;
-  int phase;
-  std::exception_ptr error;  // a store or observer failure: ends the study
-};
-
-double objective_callback(unsigned, const double* x, double*, void* data) {
-  auto* cb = static_cast<Callback*>(data);
-  try {
-    const double value = cb->recorder->evaluate(x, cb->phase);
-    if (cb->recorder->cancelled()) cb->opt->force_stop();  // reaches NLopt from inside
+  double evaluate(const std::vector<double>& x, std::span<double> constraints) override {
+    const double value = recorder_.evaluate(x.data(), phase_);
+    const std::vector<double>& g = recorder_.last_violations();
+    std::copy_n(g.begin(), std::min(g.size(), constraints.size()), constraints.begin());
     return value;
-  } catch (...) {
-    cb->error = std::current_exception();
-    cb->opt->force_stop();
-    return HUGE_VAL;
   }
-}
+  bool stop_requested() const override { return recorder_.cancelled(); }
 
-struct RunOutcome {
-  OptimizerResult result = OptimizerResult::Failure;
-  std::string message;
+ private:
+  detail::EvaluationRecorder& recorder_;
+  int phase_;
 };
 
-// One NLopt run from x (main or polish). NLopt's C++ API throws for some
-// results (roundoff_limited, forced_stop, failure, invalid_args,
-// out_of_memory); every one is caught and reported as the code it is.
-RunOutcome run_nlopt(Algorithm algorithm, const StoppingCriteria& stopping,
-                     const OptimizerSpec& spec, const std::vector<double>& lower,
-                     const std::vector<double>& upper, std::vector<double> x,
-                     detail::EvaluationRecorder& recorder, int phase) {
-  const auto n = static_cast<unsigned>(x.size());
-  nlopt::opt opt(nlopt_algorithm(algorithm), n);
-  opt.set_lower_bounds(lower);
-  opt.set_upper_bounds(upper);
-  set_stopping(opt, stopping);
-  if (spec.population > 0 && is_stochastic(algorithm)) opt.set_population(spec.population);
-  if (algorithm == Algorithm::Mlsl) {
-    nlopt::opt local(nlopt_algorithm(spec.local_algorithm), n);
-    set_stopping(local, spec.local_stopping);
-    opt.set_local_optimizer(local);
-  }
-  Callback cb{&recorder, &opt, phase, nullptr};
-  opt.set_min_objective(objective_callback, &cb);
-  nlopt::srand(spec.seed);  // NLopt's generator (thread-local in this build) for stochastic methods
-
-  RunOutcome out;
-  double f = 0.0;
-  try {
-    opt.optimize(x, f);
-  } catch (const nlopt::roundoff_limited&) {
-    out.message = "NLopt: roundoff limited the progress";
-  } catch (const nlopt::forced_stop&) {
-    out.message = recorder.cancelled() ? "cancelled" : "";
-  } catch (const std::exception& e) {  // failure, invalid_args (std::invalid_argument), bad_alloc
-    out.message = std::string("NLopt: ") + e.what();
-  }
-  if (cb.error) std::rethrow_exception(cb.error);
-  out.result = optimizer_result_from_nlopt(opt.last_optimize_result());
-  return out;
+// One run (main or polish) of `algorithm` from x.
+OptimizerRun run_optimizer(Algorithm algorithm, const StoppingCriteria& stopping, const OptimizerSpec& spec,
+                           const OptimizerBox& box, std::vector<double> x, const ConstraintSet& constraints,
+                           detail::EvaluationRecorder& recorder, int phase) {
+  RecordedProblem problem(recorder, phase);
+  return make_nlopt_optimizer(algorithm, stopping, spec)
+      ->minimize(box, std::move(x), constraints.tolerances(), problem);
 }
 
 ObjectiveReport report(Objective& objective, const CoefficientValues& values,
-                       const CancellationToken& cancel) {
+                       const CancellationToken& cancel, const ConstraintSet& constraints,
+                       double failed_objective) {
   ObjectiveReport r;
   r.coefficients = values;
   try {
@@ -111,6 +61,9 @@ ObjectiveReport report(Objective& objective, const CoefficientValues& values,
     r.failed = true;
     r.message = e.what();
   }
+  r.constraint_violations = r.failed ? constraints.penalties(failed_objective)
+                                     : constraints.violations(r.value.components, failed_objective);
+  r.feasible = constraints.feasible(r.constraint_violations);
   return r;
 }
 
@@ -217,6 +170,7 @@ void validate(const StudySpec& spec) {
   check_fitted_axes(spec.training, coefficients, "training");
   if (spec.validation) check_fitted_axes(*spec.validation, coefficients, "validation");
   validate(spec.optimizer, static_cast<int>(coefficients.size()), "optimizer");
+  validate(spec.constraints, spec.optimizer, "constraints");
 }
 
 StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
@@ -235,15 +189,16 @@ StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
   std::optional<GridObjective> validation;
   if (spec.validation) validation.emplace(*spec.validation, spec.objective, grid);
   return run_study(spec.coefficients, spec.optimizer, training, validation ? &*validation : nullptr,
-                   options);
+                   options, spec.constraints);
 }
 
 StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
                       const OptimizerSpec& optimizer, Objective& training, Objective* validation,
-                      const StudyOptions& options) {
+                      const StudyOptions& options, const std::vector<ConstraintSpec>& constraint_specs) {
   const auto start_time = std::chrono::steady_clock::now();
   const std::vector<CoefficientSpec> coefficients = resolve_coefficients(coefficient_specs);
   validate(optimizer, static_cast<int>(coefficients.size()), "optimizer");
+  validate(constraint_specs, optimizer, "constraints");
 
   StudyResult result;
   std::vector<double> lower, upper;
@@ -261,16 +216,45 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
   }
   const CancellationToken never;
   const CancellationToken& cancel = options.cancel != nullptr ? *options.cancel : never;
-  detail::EvaluationRecorder recorder(result.names, training, *store, options.observer, cancel,
-                                      optimizer.failed_objective);
+  CoefficientValues paper;
+  for (Coefficient c : result.names) paper.push_back({c, paper_value(c)});
 
-  const RunOutcome main = run_nlopt(optimizer.algorithm, optimizer.stopping, optimizer, lower,
-                                    upper, result.start, recorder, 0);
+  // Thresholds relative to the paper need its training evaluation first.
+  ConstraintSet constraints;
+  if (needs_paper_reference(constraint_specs)) {
+    result.paper_training = report(training, paper, cancel, constraints, optimizer.failed_objective);
+    if (cancel.cancelled()) {
+      result.paper_training.reset();
+      result.cancelled = true;
+      result.result = OptimizerResult::ForcedStop;
+      result.message = "cancelled";
+      result.fitted = result.start;
+      return result;
+    }
+    if (result.paper_training->failed) {
+      throw std::runtime_error("the constraints relative to the paper need its training evaluation, which failed: " +
+                               result.paper_training->message);
+    }
+    constraints = ConstraintSet(constraint_specs, &result.paper_training->value.components);
+    result.paper_training->constraint_violations =
+        constraints.violations(result.paper_training->value.components, optimizer.failed_objective);
+    result.paper_training->feasible = constraints.feasible(result.paper_training->constraint_violations);
+  } else {
+    constraints = ConstraintSet(constraint_specs, nullptr);
+  }
+  result.constraints = constraint_specs;
+  result.constraint_thresholds = constraints.thresholds();
+
+  detail::EvaluationRecorder recorder(result.names, training, *store, options.observer, cancel,
+                                      optimizer.failed_objective, constraints);
+  const OptimizerBox box{lower, upper};
+  const OptimizerRun main = run_optimizer(optimizer.algorithm, optimizer.stopping, optimizer, box,
+                                          result.start, constraints, recorder, 0);
   result.result = main.result;
   result.message = main.message;
   if (optimizer.polish && !recorder.cancelled() && recorder.best()) {
-    const RunOutcome polish = run_nlopt(*optimizer.polish, optimizer.polish_stopping, optimizer,
-                                        lower, upper, recorder.best()->coefficients, recorder, 1);
+    const OptimizerRun polish = run_optimizer(*optimizer.polish, optimizer.polish_stopping, optimizer, box,
+                                              recorder.best()->coefficients, constraints, recorder, 1);
     result.polish_result = polish.result;
     if (!polish.message.empty())
       result.message += (result.message.empty() ? "" : "; ") + polish.message;
@@ -282,18 +266,22 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
   apply_coefficients(result.fitted_coefficients, values_of(result.names, result.fitted));
   result.evaluations = recorder.evaluations();
   result.failed_evaluations = recorder.failed();
+  result.infeasible_evaluations = recorder.infeasible();
+  if (!constraints.empty() && !result.best && recorder.evaluations() > recorder.failed()) {
+    result.message += std::string(result.message.empty() ? "" : "; ") +
+                      "no evaluation satisfied the constraints; fitted is the start";
+  }
   result.replayed = recorder.replayed();
   result.discarded = recorder.discarded();
 
   if (!result.cancelled) {
-    CoefficientValues paper;
-    for (Coefficient c : result.names) paper.push_back({c, paper_value(c)});
     const CoefficientValues fitted = values_of(result.names, result.fitted);
-    result.paper_training = report(training, paper, cancel);
-    result.fitted_training = report(training, fitted, cancel);
+    const double penalty = optimizer.failed_objective;
+    if (!result.paper_training) result.paper_training = report(training, paper, cancel, constraints, penalty);
+    result.fitted_training = report(training, fitted, cancel, constraints, penalty);
     if (validation != nullptr) {
-      result.paper_validation = report(*validation, paper, cancel);
-      result.fitted_validation = report(*validation, fitted, cancel);
+      result.paper_validation = report(*validation, paper, cancel, constraints, penalty);
+      result.fitted_validation = report(*validation, fitted, cancel, constraints, penalty);
     }
     if (cancel.cancelled()) {  // cancelled during the reports: they are incomplete
       result.cancelled = true;

@@ -304,7 +304,7 @@ TEST(Study, RoundoffLimitedIsReportedAsSuchAndTheBestIsKept) {
 TEST(OptimizerNames, TheAlgorithmTableNamesNloptsAlgorithms) {
   const std::vector<std::string_view> names = {"BOBYQA",     "COBYLA", "SBPLX",    "NEWUOA",
                                                "NELDERMEAD", "PRAXIS", "DIRECT_L", "CRS2_LM",
-                                               "ISRES",      "ESCH",   "MLSL"};
+                                               "ISRES",      "ESCH",   "MLSL",     "AUGLAG"};
   ASSERT_EQ(kAlgorithmTable.size(), names.size());
   for (std::size_t i = 0; i < kAlgorithmTable.size(); ++i) {
     const AlgorithmInfo& row = kAlgorithmTable[i];
@@ -313,7 +313,9 @@ TEST(OptimizerNames, TheAlgorithmTableNamesNloptsAlgorithms) {
     EXPECT_EQ(to_string(row.algorithm), row.name);
     // NLopt knows the name, and its prefix agrees: L(ocal) or G(lobal), N(o derivatives).
     EXPECT_GE(nlopt_algorithm_from_string(std::string(row.nlopt).c_str()), 0) << row.nlopt;
-    EXPECT_EQ(row.nlopt.front(), row.global ? 'G' : 'L') << row.nlopt;
+    if (row.algorithm != Algorithm::Auglag) {  // NLopt's AUGLAG has no prefix: its local search decides
+      EXPECT_EQ(row.nlopt.front(), row.global ? 'G' : 'L') << row.nlopt;
+    }
     EXPECT_TRUE(!row.stochastic || row.global) << row.name;
     EXPECT_FALSE(row.description.empty()) << row.name;
   }
@@ -328,6 +330,13 @@ TEST(OptimizerNames, TheAlgorithmTableNamesNloptsAlgorithms) {
   EXPECT_FALSE(is_stochastic(Algorithm::DirectL));
   EXPECT_TRUE(is_global(Algorithm::DirectL));
   EXPECT_FALSE(is_global(Algorithm::Sbplx));
+  for (const AlgorithmInfo& row : kAlgorithmTable) {
+    const bool constrained = row.algorithm == Algorithm::Cobyla || row.algorithm == Algorithm::Isres ||
+                             row.algorithm == Algorithm::Auglag;
+    EXPECT_EQ(handles_constraints(row.algorithm), constrained) << row.name;
+    EXPECT_EQ(runs_local(row.algorithm), row.algorithm == Algorithm::Mlsl || row.algorithm == Algorithm::Auglag)
+        << row.name;
+  }
 }
 
 TEST(OptimizerNames, EveryAlgorithmAndResultHasItsNloptName) {

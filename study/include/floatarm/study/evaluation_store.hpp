@@ -27,6 +27,10 @@ struct EvaluationRecord {
   double wall_time_s = 0.0;
   bool failed = false;  // threw or gave a non-finite value: objective = the penalty
   std::string message;  // why it failed
+  // g_j of each constraint (constraints.hpp), in the spec's order; empty
+  // without constraints.
+  std::vector<double> constraint_violations;
+  bool feasible = true;  // every g_j within its tolerance (ConstraintSet::feasible)
 };
 
 class EvaluationStore {

@@ -23,6 +23,7 @@ enum class Algorithm {
   Isres,
   Esch,
   Mlsl,
+  Auglag,
 };
 
 // One row of kAlgorithmTable.
@@ -32,6 +33,8 @@ struct AlgorithmInfo {
   std::string_view nlopt;  // NLopt's own name (nlopt_algorithm_from_string)
   bool global;             // a global search; else a local one from the start
   bool stochastic;         // seeded by OptimizerSpec::seed, sized by population
+  bool constraints;        // handles inequality constraints (constraints.hpp)
+  bool runs_local;         // each subproblem is run by OptimizerSpec::local_algorithm
   int min_dimension;       // the fewest coefficients it can fit
   std::string_view description;
 };
@@ -40,27 +43,30 @@ struct AlgorithmInfo {
 // the codec, the OpenAPI document, the CLI help and the dashboard (GET
 // /api/v1/coefficients) take them from. min_dimension: NLopt's NEWUOA refuses
 // n < 2; BOBYQA ends roundoff_limited and PRAXIS does not move for n = 1.
-inline constexpr std::array<AlgorithmInfo, 11> kAlgorithmTable = {{
-    {Algorithm::Bobyqa, "BOBYQA", "LN_BOBYQA", false, false, 2,
+inline constexpr std::array<AlgorithmInfo, 12> kAlgorithmTable = {{
+    {Algorithm::Bobyqa, "BOBYQA", "LN_BOBYQA", false, false, false, false, 2,
      "Powell's bound-constrained quadratic-model trust region"},
-    {Algorithm::Cobyla, "COBYLA", "LN_COBYLA", false, false, 1,
+    {Algorithm::Cobyla, "COBYLA", "LN_COBYLA", false, false, true, false, 1,
      "Powell's constrained optimisation by linear approximations"},
-    {Algorithm::Sbplx, "SBPLX", "LN_SBPLX", false, false, 1,
+    {Algorithm::Sbplx, "SBPLX", "LN_SBPLX", false, false, false, false, 1,
      "Rowan's Subplex: Nelder-Mead on a sequence of subspaces"},
-    {Algorithm::Newuoa, "NEWUOA", "LN_NEWUOA_BOUND", false, false, 2,
+    {Algorithm::Newuoa, "NEWUOA", "LN_NEWUOA_BOUND", false, false, false, false, 2,
      "Powell's NEWUOA quadratic model, NLopt's bound-constrained variant"},
-    {Algorithm::NelderMead, "NELDERMEAD", "LN_NELDERMEAD", false, false, 1,
+    {Algorithm::NelderMead, "NELDERMEAD", "LN_NELDERMEAD", false, false, false, false, 1,
      "the Nelder-Mead simplex"},
-    {Algorithm::Praxis, "PRAXIS", "LN_PRAXIS", false, false, 2, "Brent's principal-axis method"},
-    {Algorithm::DirectL, "DIRECT_L", "GN_DIRECT_L", true, false, 1,
+    {Algorithm::Praxis, "PRAXIS", "LN_PRAXIS", false, false, false, false, 2, "Brent's principal-axis method"},
+    {Algorithm::DirectL, "DIRECT_L", "GN_DIRECT_L", true, false, false, false, 1,
      "DIRECT-L: dividing rectangles, locally biased; deterministic"},
-    {Algorithm::Crs2Lm, "CRS2_LM", "GN_CRS2_LM", true, true, 1,
+    {Algorithm::Crs2Lm, "CRS2_LM", "GN_CRS2_LM", true, true, false, false, 1,
      "controlled random search with local mutation"},
-    {Algorithm::Isres, "ISRES", "GN_ISRES", true, true, 1,
+    {Algorithm::Isres, "ISRES", "GN_ISRES", true, true, true, false, 1,
      "improved stochastic ranking evolution strategy"},
-    {Algorithm::Esch, "ESCH", "GN_ESCH", true, true, 1, "an evolutionary algorithm (ESCH)"},
-    {Algorithm::Mlsl, "MLSL", "G_MLSL_LDS", true, true, 1,
+    {Algorithm::Esch, "ESCH", "GN_ESCH", true, true, false, false, 1, "an evolutionary algorithm (ESCH)"},
+    {Algorithm::Mlsl, "MLSL", "G_MLSL_LDS", true, true, false, true, 1,
      "multi-level single-linkage: low-discrepancy starts, each run by local_algorithm"},
+    {Algorithm::Auglag, "AUGLAG", "AUGLAG", false, false, true, true, 1,
+     "augmented Lagrangian: the constraints folded into a penalty, each subproblem run by "
+     "local_algorithm"},
 }};
 
 // The rows are in the enum's order.
@@ -80,6 +86,8 @@ std::string_view to_string(Algorithm algorithm);  // "BOBYQA", ..., "MLSL"
 std::optional<Algorithm> algorithm_from_name(std::string_view name);
 bool is_global(Algorithm algorithm);
 bool is_stochastic(Algorithm algorithm);  // CRS2_LM, ISRES, ESCH, MLSL (seeded)
+bool handles_constraints(Algorithm algorithm);  // COBYLA, ISRES, AUGLAG
+bool runs_local(Algorithm algorithm);           // MLSL, AUGLAG: local_algorithm runs the subproblems
 int min_dimension(Algorithm algorithm);   // BOBYQA, NEWUOA and PRAXIS need 2 coefficients
 
 // NLopt's stopping criteria; 0 = unused. At least one of max_evaluations and
@@ -94,7 +102,8 @@ struct StoppingCriteria {
 struct OptimizerSpec {
   Algorithm algorithm = Algorithm::Bobyqa;
   StoppingCriteria stopping;
-  // MLSL only: the local search run from each start, and its stopping.
+  // MLSL and AUGLAG only: the local search run from each start (MLSL) or on
+  // each augmented-Lagrangian subproblem (AUGLAG), and its stopping.
   Algorithm local_algorithm = Algorithm::Bobyqa;
   StoppingCriteria local_stopping{0, 0.0, 1e-4, 1e-3};
   // After the main run, a local search from the best point found (typically

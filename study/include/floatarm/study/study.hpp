@@ -5,7 +5,9 @@
 // validation sweep.
 //
 // Each evaluation the optimiser asks for is recorded in the EvaluationStore
-// (coefficients, objective, components, wall time, failed flag and message).
+// (coefficients, objective, components, constraint values, wall time, failed
+// flag and message). The optimiser is NLopt behind the Optimizer interface
+// (optimizer.hpp).
 // An evaluation that throws or gives a non-finite value is a failed
 // evaluation: recorded, and the optimiser is told optimizer.failed_objective.
 // The best successful evaluation is kept by the study itself (COBYLA, ISRES and
@@ -27,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "floatarm/study/constraints.hpp"
 #include "floatarm/study/evaluation_store.hpp"
 #include "floatarm/study/grid_objective.hpp"
 #include "floatarm/study/optimizer_spec.hpp"
@@ -39,6 +42,7 @@ struct StudySpec {
   std::vector<CoefficientSpec> coefficients;  // empty = all nine, default bounds and starts
   ObjectiveSpec objective;
   OptimizerSpec optimizer;
+  std::vector<ConstraintSpec> constraints;  // on the training evaluation (constraints.hpp)
 };
 
 // Calls on the thread running run_study.
@@ -67,13 +71,15 @@ struct ObjectiveReport {
   bool failed = false;
   std::string message;
   ObjectiveValue value;
+  std::vector<double> constraint_violations;  // g_j against the study's thresholds
+  bool feasible = true;
 };
 
 struct StudyResult {
   std::vector<Coefficient> names;  // the fitted coefficients, in order
   std::vector<double> start;
   std::vector<double> fitted;            // the best evaluation's (start when none succeeded)
-  std::optional<EvaluationRecord> best;  // the best successful evaluation
+  std::optional<EvaluationRecord> best;  // the best successful feasible evaluation
   core::HeuristicCoefficients fitted_coefficients;  // the paper's, with `fitted` set
 
   OptimizerResult result = OptimizerResult::Success;  // of the main run
@@ -83,9 +89,13 @@ struct StudyResult {
 
   std::uint64_t evaluations = 0;  // recorded (replayed included)
   std::uint64_t failed_evaluations = 0;
+  std::uint64_t infeasible_evaluations = 0;  // succeeded but violated a constraint
   std::uint64_t replayed = 0;   // answered from the store
   std::uint64_t discarded = 0;  // stale stored evaluations dropped
   double wall_time_s = 0.0;
+
+  std::vector<ConstraintSpec> constraints;
+  std::vector<double> constraint_thresholds;  // resolved: the limit, or limit × the paper's
 
   // The paper's coefficients (for the fitted names; the rest as in each sweep)
   // and the fitted ones, on the training and validation objectives. Absent when
@@ -108,9 +118,12 @@ void validate(const StudySpec& spec);
 // The grid study: GridObjectives on spec.training and spec.validation.
 StudyResult run_study(const StudySpec& spec, const StudyOptions& options = {});
 
-// The same machinery for any objective (a synthetic one in the tests).
+// The same machinery for any objective (a synthetic one in the tests). A
+// constraint relative to the paper evaluates `training` at the paper's
+// coefficients first (the study fails if that evaluation does).
 StudyResult run_study(const std::vector<CoefficientSpec>& coefficients,
                       const OptimizerSpec& optimizer, Objective& training, Objective* validation,
-                      const StudyOptions& options = {});
+                      const StudyOptions& options = {},
+                      const std::vector<ConstraintSpec>& constraints = {});
 
 }  // namespace floatarm::study
