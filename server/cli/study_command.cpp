@@ -15,6 +15,7 @@
 #include "floatarm/server/codec/json_study.hpp"
 #include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/study/evaluation_store.hpp"
+#include "floatarm/study/metrics.hpp"
 #include "floatarm/study/study.hpp"
 #include "input_output.hpp"
 #include "progress_bar.hpp"
@@ -58,13 +59,18 @@ class Progress final : public study::StudyObserver {
   bool terminal_;
 };
 
+// One row per evaluation: the coefficients, the objective, every metric of
+// the evaluation vector (metrics.hpp), the counts, and each constraint's g_j.
 std::string evaluations_csv(const std::vector<study::EvaluationRecord>& records,
-                            const std::vector<study::Coefficient>& names) {
+                            const std::vector<study::Coefficient>& names, std::size_t constraints) {
   std::ostringstream out;
   out << "index,phase";
   for (study::Coefficient c : names) out << ',' << study::to_string(c);
-  out << ",objective,error_m,mean_num_updates,mean_energy_J,mean_servos,points,failed_points,"
-         "unfinished_points,reached_points,wall_time_s,failed,message\n";
+  out << ",objective,error_m";
+  for (const study::MetricInfo& m : study::kMetricTable) out << ',' << m.name;
+  out << ",points,failed_points,unfinished_points,reached_points";
+  for (std::size_t j = 0; j < constraints; ++j) out << ",constraint_" << j;
+  out << ",feasible,wall_time_s,failed,message\n";
   for (const study::EvaluationRecord& r : records) {
     out << r.index << ',' << r.phase;
     for (std::size_t i = 0; i < names.size(); ++i) {
@@ -76,10 +82,13 @@ std::string evaluations_csv(const std::vector<study::EvaluationRecord>& records,
       if (ch == '\n' || ch == ',') ch = ' ';
       if (ch == '"') ch = '\'';
     }
-    out << ',' << codec::format_number(r.objective) << ',' << codec::format_number(c.error_m) << ','
-        << codec::format_number(c.mean_num_updates) << ',' << codec::format_number(c.mean_energy_J) << ','
-        << codec::format_number(c.mean_servos) << ',' << c.points << ',' << c.failed_points << ','
-        << c.unfinished_points << ',' << c.reached_points << ',' << codec::format_number(r.wall_time_s) << ','
+    out << ',' << codec::format_number(r.objective) << ',' << codec::format_number(c.error_m);
+    for (const study::MetricInfo& m : study::kMetricTable) out << ',' << codec::format_number(c.*m.member);
+    out << ',' << c.points << ',' << c.failed_points << ',' << c.unfinished_points << ',' << c.reached_points;
+    for (std::size_t j = 0; j < constraints; ++j) {
+      out << ',' << (j < r.constraint_violations.size() ? codec::format_number(r.constraint_violations[j]) : "");
+    }
+    out << ',' << (r.feasible ? 1 : 0) << ',' << codec::format_number(r.wall_time_s) << ','
         << (r.failed ? 1 : 0) << ',' << message << '\n';
   }
   return out.str();
@@ -99,6 +108,27 @@ std::string report_line(const char* label, const std::optional<study::ObjectiveR
   return text;
 }
 
+// Each constraint, its resolved threshold, and g_j at the paper's and the
+// fitted coefficients on training (feasible when <= 0).
+std::string constraints_text(const study::StudyResult& r) {
+  if (r.constraints.empty()) return "";
+  std::ostringstream out;
+  out << "constraint                          threshold    g paper      g fitted\n";
+  const auto g = [](const std::optional<study::ObjectiveReport>& report, std::size_t j) {
+    return report && j < report->constraint_violations.size() ? report->constraint_violations[j] : NAN;
+  };
+  for (std::size_t j = 0; j < r.constraints.size(); ++j) {
+    const study::ConstraintSpec& c = r.constraints[j];
+    const std::string name = std::string(study::to_string(c.metric)) + " " + study::to_string(c.sense);
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-32s %12.6g %12.6g %12.6g\n", name.c_str(),
+                  j < r.constraint_thresholds.size() ? r.constraint_thresholds[j] : NAN, g(r.paper_training, j),
+                  g(r.fitted_training, j));
+    out << line;
+  }
+  return out.str();
+}
+
 std::string summary_text(const study::StudyResult& r) {
   std::ostringstream out;
   char line[256];
@@ -106,7 +136,11 @@ std::string summary_text(const study::StudyResult& r) {
                 std::string(study::to_string(r.result)).c_str(), static_cast<unsigned long long>(r.evaluations),
                 static_cast<unsigned long long>(r.failed_evaluations), r.wall_time_s);
   out << line;
+  if (r.infeasible_evaluations > 0) {
+    out << r.infeasible_evaluations << " evaluations violated a constraint\n";
+  }
   if (!r.message.empty()) out << "message: " << r.message << '\n';
+  out << constraints_text(r);
   out << "coefficient      paper        fitted\n";
   for (std::size_t i = 0; i < r.names.size(); ++i) {
     std::snprintf(line, sizeof line, "  %-10s %12.6g %12.6g\n", std::string(study::to_string(r.names[i])).c_str(),
@@ -139,7 +173,7 @@ int run(const ParsedArguments& args) {
   progress.finish();
 
   const std::vector<study::EvaluationRecord> records = store.load();
-  if (const auto csv = args.value("--output-csv")) write_text(csv, evaluations_csv(records, result.names));
+  if (const auto csv = args.value("--output-csv")) write_text(csv, evaluations_csv(records, result.names, result.constraints.size()));
   if (const auto json_file = args.value("--output-json")) {
     Json out = codec::study_result_to_json(result);
     Json evaluations = Json::array();

@@ -16,7 +16,7 @@ const std::vector<std::string> kCoefficientNames = {"a0", "a1", "a2",      "k0",
                                                     "c0", "c1", "divisor", "t_last"};
 const std::vector<std::string> kAlgorithmNames = {"BOBYQA",     "COBYLA", "SBPLX",    "NEWUOA",
                                                   "NELDERMEAD", "PRAXIS", "DIRECT_L", "CRS2_LM",
-                                                  "ISRES",      "ESCH",   "MLSL"};
+                                                  "ISRES",      "ESCH",   "MLSL",     "AUGLAG"};
 
 std::vector<std::string> names_of(const Json& rows) {
   std::vector<std::string> names;
@@ -71,6 +71,18 @@ TEST_F(Coefficients, TheTablesWithThePapersValuesAndTheDefaultBounds) {
     const bool two = name == "BOBYQA" || name == "NEWUOA" || name == "PRAXIS";
     EXPECT_EQ(a["min_dimension"], two ? 2 : 1) << a.dump();
     EXPECT_FALSE(a["description"].get<std::string>().empty()) << a.dump();
+    EXPECT_EQ(a["constraints"], name == "COBYLA" || name == "ISRES" || name == "AUGLAG") << a.dump();
+    EXPECT_EQ(a["runs_local"], name == "MLSL" || name == "AUGLAG") << a.dump();
+  }
+  // The metrics a constraint (or an objective of a multi-objective study) may name.
+  const std::vector<std::string> metrics = {
+      "first_error_mean_m", "first_error_p90_m", "first_error_max_m",        "final_error_mean_m",
+      "mean_num_updates",   "max_num_updates",   "mean_energy_J",            "mean_servos",
+      "mean_base_displacement_m", "mean_base_rotation_rad", "min_c_f_percent", "linear_fallback_share"};
+  ASSERT_EQ(names_of(t["metrics"]), metrics) << t.dump();
+  for (const Json& m : t["metrics"]) {
+    EXPECT_TRUE(m["unit"].is_string()) << m.dump();
+    EXPECT_FALSE(m["description"].get<std::string>().empty()) << m.dump();
   }
   EXPECT_EQ(t["algorithms"][3]["nlopt"], "LN_NEWUOA_BOUND");
   EXPECT_EQ(t["default_algorithm"], "BOBYQA");

@@ -204,5 +204,65 @@ TEST_F(Studies, CancelKeepsTheBestSoFar) {
   EXPECT_TRUE(is_error(http.post(url + "/cancel", ""), 409, std::nullopt));
 }
 
+// A constrained study: COBYLA with EN_j at most the paper's. Every evaluation
+// carries its g (the paper's start exactly on the threshold), the evaluation
+// vector comes with each, and the best is the lowest feasible one.
+TEST_F(Studies, AConstrainedStudyShowsEveryEvaluationsConstraint) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  doc["optimizer"] = {{"algorithm", "COBYLA"}, {"maxeval", 8}};
+  doc["constraints"] = Json::parse(R"([{"metric": "mean_energy_J", "at_most": 1, "reference": "paper"}])");
+  Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+  const std::string url = url_of("studies", accepted["id"]);
+  auto [study, final] = wait_for_state(http, url, 90s);
+  ASSERT_TRUE(final) << study.dump();
+  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  Json& result = study["result"];
+  ASSERT_EQ(result["constraints"].size(), 1u) << result.dump();
+  EXPECT_EQ(result["constraints"][0]["metric"], "mean_energy_J");
+  EXPECT_EQ(result["constraints"][0]["reference"], "paper");
+  const double threshold = result["constraints"][0]["threshold"].get<double>();
+  EXPECT_EQ(threshold, result["training"]["paper"]["objective"]["components"]["mean_energy_J"].get<double>());
+
+  Json items = http.get(url + "/evaluations").json()["items"];
+  ASSERT_FALSE(items.empty());
+  double best = std::numeric_limits<double>::infinity();
+  int infeasible = 0;
+  for (Json& e : items) {
+    Json& c = e["components"];
+    for (const char* metric : {"first_error_mean_m", "first_error_p90_m", "first_error_max_m", "final_error_mean_m",
+                               "max_num_updates", "mean_base_displacement_m", "mean_base_rotation_rad",
+                               "min_c_f_percent", "linear_fallback_share"}) {
+      EXPECT_TRUE(c[metric].is_number()) << metric << ": " << e.dump();
+    }
+    EXPECT_FALSE(c.contains("constraint_violations")) << "g is the evaluation's, not a component: " << e.dump();
+    ASSERT_EQ(e["constraint_violations"].size(), 1u) << e.dump();
+    const double g = e["constraint_violations"][0].get<double>();
+    EXPECT_EQ(g, c["mean_energy_J"].get<double>() - threshold) << e.dump();
+    EXPECT_EQ(e["feasible"].get<bool>(), g <= 1e-6 * std::max(1.0, std::abs(threshold))) << e.dump();
+    if (!e["feasible"].get<bool>()) ++infeasible;
+    if (e["feasible"].get<bool>() && !e["failed"].get<bool>()) best = std::min(best, objective_of(e));
+  }
+  // The start is the paper's coefficients: on the threshold, feasible.
+  EXPECT_EQ(items[0]["constraint_violations"][0], 0.0);
+  EXPECT_TRUE(items[0]["feasible"].get<bool>());
+  EXPECT_EQ(result["infeasible_evaluations"], infeasible);
+  EXPECT_EQ(study["best_objective"].get<double>(), best);
+  EXPECT_TRUE(result["training"]["fitted"]["feasible"].get<bool>()) << result.dump();
+}
+
+TEST_F(Studies, AConstraintTheAlgorithmCannotTakeIs422NamingTheField) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  doc["constraints"] = Json::parse(R"([{"metric": "min_c_f_percent", "at_least": 1}])");
+  EXPECT_TRUE(is_error(http.post("/api/v1/studies", doc), 422, "optimizer.algorithm"));
+  doc["optimizer"]["algorithm"] = "COBYLA";
+  doc["constraints"][0]["metric"] = "speed";
+  EXPECT_TRUE(is_error(http.post("/api/v1/studies", doc), 422, "constraints[0].metric"));
+}
+
 }  // namespace
 }  // namespace floatarm::apitest

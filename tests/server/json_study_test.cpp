@@ -93,6 +93,50 @@ TEST(JsonStudy, BadSpecsNameTheirField) {
   EXPECT_EQ(error_field(R"({"training": {}, "coefficients": 3})"), "coefficients");
 }
 
+std::string error_message(const std::string& text);
+
+TEST(JsonStudy, ConstraintsRoundTripAndNameTheirField) {
+  const StudyDocument d = study_document_from_json(parse_json(R"({
+    "training": {},
+    "optimizer": {"algorithm": "AUGLAG", "local_algorithm": "SBPLX"},
+    "constraints": [{"metric": "min_c_f_percent", "at_least": 1},
+                    {"metric": "mean_energy_J", "at_most": 2, "reference": "paper"}]})"));
+  ASSERT_EQ(d.study.constraints.size(), 2u);
+  EXPECT_EQ(d.study.constraints[0].metric, study::Metric::MinCf);
+  EXPECT_EQ(d.study.constraints[0].sense, study::ConstraintSense::AtLeast);
+  EXPECT_EQ(d.study.constraints[0].limit, 1.0);
+  EXPECT_EQ(d.study.constraints[0].reference, study::ConstraintReference::Absolute);
+  EXPECT_EQ(d.study.constraints[1].sense, study::ConstraintSense::AtMost);
+  EXPECT_EQ(d.study.constraints[1].reference, study::ConstraintReference::Paper);
+  const Json encoded = study_document_to_json(d);
+  EXPECT_EQ(format_json(study_document_to_json(study_document_from_json(encoded))), format_json(encoded));
+
+  const std::string cobyla = R"("training": {}, "optimizer": {"algorithm": "COBYLA"}, )";
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": {}})"), "constraints");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"at_most": 1}]})"), "constraints[0].metric");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "speed", "at_most": 1}]})"),
+            "constraints[0].metric");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "mean_energy_J"}]})"), "constraints[0]");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "mean_energy_J", "at_most": 1, "at_least": 0}]})"),
+            "constraints[0]");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "mean_energy_J", "at_most": "1"}]})"),
+            "constraints[0].at_most");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "mean_energy_J", "at_most": 1, "reference": "x"}]})"),
+            "constraints[0].reference");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "mean_energy_J", "at_most": 0, "reference": "paper"}]})"),
+            "constraints[0].limit");
+  EXPECT_EQ(error_field("{" + cobyla + R"("constraints": [{"metric": "mean_energy_J", "at_most": 1, "bogus": 1}]})"),
+            "constraints[0].bogus");
+  EXPECT_EQ(error_field(R"({"training": {}, "constraints": [{"metric": "mean_energy_J", "at_most": 1}]})"),
+            "optimizer.algorithm");  // BOBYQA, the default, takes no constraints
+  std::string many = "{" + cobyla + R"("constraints": [)";
+  for (int i = 0; i < 17; ++i) many += std::string(i ? "," : "") + R"({"metric": "mean_servos", "at_most": 1})";
+  EXPECT_EQ(error_field(many + "]}"), "constraints");
+  EXPECT_EQ(error_message(R"({"training": {}, "optimizer": {"algorithm": "SBPLX"},
+                              "constraints": [{"metric": "mean_servos", "at_most": 1}]})"),
+            "SBPLX does not handle constraints; choose COBYLA, ISRES or AUGLAG");
+}
+
 std::string error_message(const std::string& text) {
   try {
     study_document_from_json(parse_json(text));
@@ -107,7 +151,7 @@ std::string error_message(const std::string& text) {
 TEST(JsonStudy, AnUnknownNameListsTheChoices) {
   EXPECT_EQ(error_message(R"({"training": {}, "optimizer": {"algorithm": "SIMPLEX"}})"),
             R"(must be one of "BOBYQA", "COBYLA", "SBPLX", "NEWUOA", "NELDERMEAD", "PRAXIS", )"
-            R"("DIRECT_L", "CRS2_LM", "ISRES", "ESCH", "MLSL" (got "SIMPLEX"))");
+            R"("DIRECT_L", "CRS2_LM", "ISRES", "ESCH", "MLSL", "AUGLAG" (got "SIMPLEX"))");
   EXPECT_EQ(error_message(R"({"training": {}, "coefficients": {"zz": {}}})"),
             R"(must be one of "a0", "a1", "a2", "k0", "k1", "c0", "c1", "divisor", "t_last" )"
             R"((got "zz"))");

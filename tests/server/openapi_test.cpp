@@ -19,6 +19,7 @@
 
 #include "floatarm/server/codec/openapi_document.hpp"
 #include "floatarm/study/coefficients.hpp"
+#include "floatarm/study/metrics.hpp"
 #include "floatarm/study/optimizer_spec.hpp"
 
 namespace floatarm::server {
@@ -302,8 +303,11 @@ TEST(OpenApi, TheServedListsAreTheStudyTables) {
   for (const study::CoefficientInfo& c : study::kCoefficientTable) coefficients.push_back(c.name);
   for (const study::AlgorithmInfo& a : study::kAlgorithmTable) algorithms.push_back(a.name);
   ASSERT_EQ(coefficients.size(), 9u);
-  ASSERT_EQ(algorithms.size(), 11u);
+  ASSERT_EQ(algorithms.size(), 12u);
   const Json& schemas = document()["components"]["schemas"];
+  Json metrics = Json::array();
+  for (const study::MetricInfo& m : study::kMetricTable) metrics.push_back(m.name);
+  EXPECT_EQ(schemas["Metric"]["enum"], metrics);
   EXPECT_EQ(schemas["CoefficientName"]["enum"], coefficients);
   EXPECT_EQ(schemas["Algorithm"]["enum"], algorithms);
   Json polish = algorithms;
@@ -341,7 +345,7 @@ TEST(OpenApi, AnUnknownMarkerIsRefused) {
   EXPECT_THROW(codec::openapi_document("{"), std::invalid_argument);
   EXPECT_EQ(Json::parse(codec::openapi_document(R"({"a": {"x-floatarm-enum": "algorithms"}})")),
             Json::parse(R"({"a": {"enum": ["BOBYQA", "COBYLA", "SBPLX", "NEWUOA", "NELDERMEAD",
-                           "PRAXIS", "DIRECT_L", "CRS2_LM", "ISRES", "ESCH", "MLSL"]}})"));
+                           "PRAXIS", "DIRECT_L", "CRS2_LM", "ISRES", "ESCH", "MLSL", "AUGLAG"]}})"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/server/codec/scenario_documents.hpp"
 #include "floatarm/study/coefficients.hpp"
+#include "floatarm/study/metrics.hpp"
 #include "floatarm/study/study.hpp"
 
 namespace floatarm::server::codec {
@@ -177,14 +178,26 @@ Json evaluation_json(const store::EvaluationRow& row, const Json& coefficient_na
   for (std::size_t i = 0; i < coefficient_names.size() && i < values.size(); ++i) {
     coefficients[coefficient_names[i].get<std::string>()] = values[i];
   }
+  // The stored components carry the constraints' g_j (study_documents.cpp).
+  Json components = stored(row.components_json);
+  Json violations = Json::array();
+  bool feasible = true;
+  if (components.is_object() && components.contains("constraint_violations")) {
+    violations = std::move(components["constraint_violations"]);
+    feasible = components.value("feasible", true);
+    components.erase("constraint_violations");
+    components.erase("feasible");
+  }
   return {{"index", row.index},
           {"phase", row.phase},
           {"coefficients", std::move(coefficients)},
           {"objective", number_or_null(row.objective)},
-          {"components", stored(row.components_json)},
+          {"components", std::move(components)},
           {"wall_time_s", row.wall_time_s},
           {"failed", row.failed},
-          {"message", row.message}};
+          {"message", row.message},
+          {"constraint_violations", std::move(violations)},
+          {"feasible", feasible}};
 }
 
 }  // namespace
@@ -252,10 +265,17 @@ std::string coefficients_document(const CoefficientTables& tables) {
                           {"kind", a.global ? "global" : "local"},
                           {"stochastic", a.stochastic},
                           {"min_dimension", a.min_dimension},
+                          {"constraints", a.constraints},
+                          {"runs_local", a.runs_local},
                           {"description", a.description}});
+  }
+  Json metrics = Json::array();
+  for (const study::MetricInfo& m : study::kMetricTable) {
+    metrics.push_back({{"name", m.name}, {"unit", m.unit}, {"description", m.description}});
   }
   return Json({{"coefficients", std::move(coefficients)},
                {"algorithms", std::move(algorithms)},
+               {"metrics", std::move(metrics)},
                {"default_algorithm", study::to_string(tables.default_algorithm)}})
       .dump();
 }

@@ -9,6 +9,7 @@
 #include "floatarm/server/codec/json_reader.hpp"
 #include "floatarm/server/codec/json_schedule.hpp"
 #include "floatarm/server/codec/json_sweep.hpp"
+#include "floatarm/study/metrics.hpp"
 
 namespace floatarm::server::codec {
 namespace {
@@ -107,6 +108,7 @@ bool read_study_members(ObjectReader& reader, study::StudySpec& spec) {
   if (c != nullptr) spec.coefficients = coefficient_specs_from_json(*c, reader.path_of("coefficients"));
   if (const Json* o = reader.get("objective")) spec.objective = objective_from_json(*o, reader.path_of("objective"));
   if (const Json* o = reader.get("optimizer")) spec.optimizer = optimizer_from_json(*o, reader.path_of("optimizer"));
+  if (const Json* k = reader.get("constraints")) spec.constraints = constraints_from_json(*k, reader.path_of("constraints"));
   return c != nullptr && c->is_object();
 }
 
@@ -131,6 +133,13 @@ void validate_study(const study::StudySpec& spec, bool coefficients_by_name) {
   }
 }
 
+// g_j, null where one is not a number (it never is: a failure is the penalty).
+Json violations_to_json(const std::vector<double>& violations) {
+  Json out = Json::array();
+  for (double g : violations) out.push_back(number_or_null(g));
+  return out;
+}
+
 Json report_to_json(const std::optional<study::ObjectiveReport>& report) {
   if (!report) return nullptr;
   Json out = Json::object();
@@ -140,6 +149,8 @@ Json report_to_json(const std::optional<study::ObjectiveReport>& report) {
   out["failed"] = report->failed;
   out["message"] = report->message;
   out["objective"] = objective_value_to_json(report->value);
+  out["constraint_violations"] = violations_to_json(report->constraint_violations);
+  out["feasible"] = report->feasible;
   return out;
 }
 
@@ -169,7 +180,7 @@ study::OptimizerSpec optimizer_from_json(const Json& value, const std::string& p
   reader.read_number("failed_objective", spec.failed_objective);
   reader.finish();
   check_stopping(spec.stopping, path, true);
-  if (spec.algorithm == study::Algorithm::Mlsl) {
+  if (study::runs_local(spec.algorithm)) {
     check_stopping(spec.local_stopping, reader.path_of("local_stopping"), false);
   }
   if (spec.polish) check_stopping(spec.polish_stopping, reader.path_of("polish_stopping"), true);
@@ -277,6 +288,7 @@ Json study_to_json(const study::StudySpec& spec) {
   out["coefficients"] = coefficient_specs_to_json(spec.coefficients);
   out["objective"] = objective_to_json(spec.objective);
   out["optimizer"] = optimizer_to_json(spec.optimizer);
+  out["constraints"] = constraints_to_json(spec.constraints);
   return out;
 }
 
@@ -321,9 +333,7 @@ Json study_document_to_json(const StudyDocument& document) {
 Json objective_components_to_json(const study::ObjectiveComponents& c) {
   Json components = Json::object();
   components["error_m"] = number_or_null(c.error_m);
-  components["mean_num_updates"] = number_or_null(c.mean_num_updates);
-  components["mean_energy_J"] = number_or_null(c.mean_energy_J);
-  components["mean_servos"] = number_or_null(c.mean_servos);
+  for (const study::MetricInfo& m : study::kMetricTable) components[std::string(m.name)] = number_or_null(c.*m.member);
   components["points"] = c.points;
   components["failed_points"] = c.failed_points;
   components["unfinished_points"] = c.unfinished_points;
@@ -332,8 +342,9 @@ Json objective_components_to_json(const study::ObjectiveComponents& c) {
 }
 
 study::ObjectiveComponents objective_components_from_json(const Json& components) {
-  // A stored document: null (a non-finite number) is NaN, an absent member its default.
-  const auto number = [&](const char* key) {
+  // A stored document: null (a non-finite number) is NaN; an absent member
+  // (an evaluation stored before the metric existed) is NaN too.
+  const auto number = [&](std::string_view key) {
     const auto it = components.find(key);
     return it != components.end() && it->is_number() ? it->get<double>()
                                                      : std::numeric_limits<double>::quiet_NaN();
@@ -341,9 +352,7 @@ study::ObjectiveComponents objective_components_from_json(const Json& components
   study::ObjectiveComponents c;
   if (!components.is_object()) return c;
   c.error_m = number("error_m");
-  c.mean_num_updates = number("mean_num_updates");
-  c.mean_energy_J = number("mean_energy_J");
-  c.mean_servos = number("mean_servos");
+  for (const study::MetricInfo& m : study::kMetricTable) c.*m.member = number(m.name);
   c.points = components.value("points", std::uint64_t{0});
   c.failed_points = components.value("failed_points", std::uint64_t{0});
   c.unfinished_points = components.value("unfinished_points", std::uint64_t{0});
@@ -371,6 +380,8 @@ Json evaluation_to_json(const study::EvaluationRecord& record, const std::vector
   out["wall_time_s"] = record.wall_time_s;
   out["failed"] = record.failed;
   out["message"] = record.message;
+  out["constraint_violations"] = violations_to_json(record.constraint_violations);
+  out["feasible"] = record.feasible;
   return out;
 }
 
@@ -394,6 +405,12 @@ Json study_result_to_json(const study::StudyResult& r) {
   out["best"] = r.best ? evaluation_to_json(*r.best, r.names) : Json(nullptr);
   out["evaluations"] = r.evaluations;
   out["failed_evaluations"] = r.failed_evaluations;
+  out["infeasible_evaluations"] = r.infeasible_evaluations;
+  Json constraints = constraints_to_json(r.constraints);
+  for (std::size_t j = 0; j < constraints.size() && j < r.constraint_thresholds.size(); ++j) {
+    constraints[j]["threshold"] = number_or_null(r.constraint_thresholds[j]);
+  }
+  out["constraints"] = std::move(constraints);
   out["replayed"] = r.replayed;
   out["discarded"] = r.discarded;
   out["wall_time_s"] = r.wall_time_s;

@@ -6,6 +6,7 @@
 
 #include "floatarm/server/codec/json_text.hpp"
 #include "floatarm/study/coefficients.hpp"
+#include "floatarm/study/metrics.hpp"
 #include "floatarm/study/optimizer_spec.hpp"
 
 namespace floatarm::server::codec {
@@ -28,6 +29,8 @@ Json enum_of(const Json& table, bool nullable) {
     names = names_of(study::kCoefficientTable);
   } else if (table == "algorithms") {
     names = names_of(study::kAlgorithmTable);
+  } else if (table == "metrics") {
+    names = names_of(study::kMetricTable);
   } else {
     throw std::invalid_argument(std::string(kEnum) + ": no table " + table.dump());
   }

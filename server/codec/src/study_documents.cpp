@@ -1,6 +1,8 @@
 // Studies, evaluations and results as text and rows (study_documents.hpp).
 #include "floatarm/server/codec/study_documents.hpp"
 
+#include <limits>
+
 #include "floatarm/server/codec/json_study.hpp"
 #include "floatarm/server/codec/json_sweep.hpp"
 #include "floatarm/server/codec/json_text.hpp"
@@ -32,7 +34,15 @@ store::EvaluationRow evaluation_row(const study::EvaluationRecord& record) {
   // bit-for-bit comparison of coefficients holds after the round trip.
   row.coefficients_json = Json(record.coefficients).dump();
   row.objective = record.objective;
-  row.components_json = objective_components_to_json(record.components).dump();
+  // The constraints' g_j travel with the components (no column of their own).
+  Json components = objective_components_to_json(record.components);
+  if (!record.constraint_violations.empty()) {
+    Json violations = Json::array();
+    for (double g : record.constraint_violations) violations.push_back(number_or_null(g));
+    components["constraint_violations"] = std::move(violations);
+    components["feasible"] = record.feasible;
+  }
+  row.components_json = components.dump();
   row.wall_time_s = record.wall_time_s;
   row.failed = record.failed;
   row.message = record.message;
@@ -46,7 +56,15 @@ study::EvaluationRecord evaluation_record(const store::EvaluationRow& row) {
   record.coefficients = parse_json(row.coefficients_json).get<std::vector<double>>();
   record.objective = row.objective;
   if (!row.components_json.empty()) {
-    record.components = objective_components_from_json(parse_json(row.components_json));
+    const Json components = parse_json(row.components_json);
+    record.components = objective_components_from_json(components);
+    if (const auto g = components.find("constraint_violations"); g != components.end() && g->is_array()) {
+      for (const Json& v : *g) {
+        record.constraint_violations.push_back(v.is_number() ? v.get<double>()
+                                                             : std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    record.feasible = components.value("feasible", true);
   }
   record.wall_time_s = row.wall_time_s;
   record.failed = row.failed;

@@ -7,7 +7,8 @@
 //                  "servos_weight_m", "failed_point_error_m"},
 //    "optimizer": {"algorithm", "maxeval", "maxtime_s", "ftol_rel", "xtol_rel",
 //                  "local_algorithm", "local_stopping", "polish", "polish_stopping",
-//                  "seed", "population", "failed_objective"}}
+//                  "seed", "population", "failed_objective"},
+//    "constraints": [{"metric", "at_most" | "at_least", "reference"}, ...]}
 // Absent members take the structs' defaults. Unknown fields are rejected and
 // every error names its full path (`optimizer.algorithm`, `training.axes`).
 #include <cstdint>
@@ -47,6 +48,9 @@ Json objective_to_json(const study::ObjectiveSpec& objective);
 std::vector<study::CoefficientSpec> coefficient_specs_from_json(const Json& coefficients,
                                                                 const std::string& path = "coefficients");
 Json coefficient_specs_to_json(const std::vector<study::CoefficientSpec>& coefficients);
+std::vector<study::ConstraintSpec> constraints_from_json(const Json& constraints,
+                                                         const std::string& path = "constraints");
+Json constraints_to_json(const std::vector<study::ConstraintSpec>& constraints);
 
 // The objective's components (a stored evaluation's components_json and the
 // API's "components"); read back with NaN for null.
