@@ -253,6 +253,36 @@ TEST_F(Studies, AConstrainedStudyShowsEveryEvaluationsConstraint) {
   EXPECT_TRUE(result["training"]["fitted"]["feasible"].get<bool>()) << result.dump();
 }
 
+// NUM_u <= 14 at every point: COBYLA's steps 2 and 3 break it with a lower
+// objective than any feasible evaluation; the study's best is still feasible.
+TEST_F(Studies, TheBestIsTheLowestFeasibleEvaluation) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  doc["optimizer"] = {{"algorithm", "COBYLA"}, {"maxeval", 8}};
+  doc["constraints"] = Json::parse(R"([{"metric": "max_num_updates", "at_most": 14}])");
+  Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+  const std::string url = url_of("studies", accepted["id"]);
+  auto [study, final] = wait_for_state(http, url, 90s);
+  ASSERT_TRUE(final) << study.dump();
+  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  Json items = http.get(url + "/evaluations").json()["items"];
+  double feasible_best = std::numeric_limits<double>::infinity();
+  double infeasible_best = std::numeric_limits<double>::infinity();
+  for (Json& e : items) {
+    const double g = e["constraint_violations"][0].get<double>();
+    EXPECT_EQ(g, e["components"]["max_num_updates"].get<double>() - 14.0) << e.dump();
+    double& best = e["feasible"].get<bool>() ? feasible_best : infeasible_best;
+    best = std::min(best, objective_of(e));
+  }
+  ASSERT_LT(infeasible_best, feasible_best) << "the case this test is about did not arise";
+  EXPECT_EQ(study["best_objective"].get<double>(), feasible_best);
+  EXPECT_TRUE(study["best"]["feasible"].get<bool>()) << study.dump();
+  EXPECT_EQ(study["result"]["best"]["objective"]["value"].get<double>(), feasible_best);
+  EXPECT_GT(study["result"]["infeasible_evaluations"].get<int>(), 0);
+}
+
 TEST_F(Studies, AConstraintTheAlgorithmCannotTakeIs422NamingTheField) {
   start_server();
   Api http = api();

@@ -8,10 +8,11 @@
 namespace floatarm::server::service {
 namespace {
 
-// A successful evaluation with a lower objective than the best so far.
+// A successful feasible evaluation with a lower objective than the best so
+// far (the study layer's rule, evaluation_recorder.cpp).
 bool improves(const study::EvaluationRecord& record,
               const std::optional<study::EvaluationRecord>& best) {
-  return !record.failed && std::isfinite(record.objective) &&
+  return !record.failed && record.feasible && std::isfinite(record.objective) &&
          (!best || record.objective < best->objective);
 }
 
