@@ -25,6 +25,8 @@ class EvaluationRecorder {
   // cancelled() turns true.
   double evaluate(const double* x, int phase);
   const std::vector<double>& last_violations() const { return last_violations_; }
+  // A new run of a Pareto scan (another scalarisation): best() starts again.
+  void begin_phase() { best_.reset(); }
 
   bool cancelled() const { return cancelled_; }
   const std::optional<EvaluationRecord>& best() const { return best_; }

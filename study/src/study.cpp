@@ -10,6 +10,8 @@
 #include <string>
 
 #include "evaluation_recorder.hpp"
+#include "optimizer_runs.hpp"
+#include "pareto_driver.hpp"
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/field_registry.hpp"
 #include "floatarm/study/optimizer.hpp"
@@ -36,15 +38,6 @@ class RecordedProblem final : public Problem {
   detail::EvaluationRecorder& recorder_;
   int phase_;
 };
-
-// One run (main or polish) of `algorithm` from x.
-OptimizerRun run_optimizer(Algorithm algorithm, const StoppingCriteria& stopping, const OptimizerSpec& spec,
-                           const OptimizerBox& box, std::vector<double> x, const ConstraintSet& constraints,
-                           detail::EvaluationRecorder& recorder, int phase) {
-  RecordedProblem problem(recorder, phase);
-  return make_nlopt_optimizer(algorithm, stopping, spec)
-      ->minimize(box, std::move(x), constraints.tolerances(), problem);
-}
 
 ObjectiveReport report(Objective& objective, const CoefficientValues& values,
                        const CancellationToken& cancel, const ConstraintSet& constraints,
@@ -93,6 +86,18 @@ void check_fitted_axes(const SweepSpec& sweep, const std::vector<CoefficientSpec
 }
 
 }  // namespace
+
+namespace detail {
+
+OptimizerRun run_optimizer(Algorithm algorithm, const StoppingCriteria& stopping, const OptimizerSpec& spec,
+                           const OptimizerBox& box, std::vector<double> x, const ConstraintSet& constraints,
+                           EvaluationRecorder& recorder, int phase) {
+  RecordedProblem problem(recorder, phase);
+  return make_nlopt_optimizer(algorithm, stopping, spec)
+      ->minimize(box, std::move(x), constraints.tolerances(), problem);
+}
+
+}  // namespace detail
 
 std::vector<CoefficientSpec> resolve_coefficients(const std::vector<CoefficientSpec>& specs,
                                                   const std::vector<const SweepSpec*>& sweeps) {
@@ -171,6 +176,7 @@ void validate(const StudySpec& spec) {
   if (spec.validation) check_fitted_axes(*spec.validation, coefficients, "validation");
   validate(spec.optimizer, static_cast<int>(coefficients.size()), "optimizer");
   validate(spec.constraints, spec.optimizer, "constraints");
+  if (spec.pareto) validate(*spec.pareto, spec.optimizer, "pareto");
 }
 
 StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
@@ -189,16 +195,18 @@ StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
   std::optional<GridObjective> validation;
   if (spec.validation) validation.emplace(*spec.validation, spec.objective, grid);
   return run_study(spec.coefficients, spec.optimizer, training, validation ? &*validation : nullptr,
-                   options, spec.constraints);
+                   options, spec.constraints, spec.pareto ? &*spec.pareto : nullptr);
 }
 
 StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
                       const OptimizerSpec& optimizer, Objective& training, Objective* validation,
-                      const StudyOptions& options, const std::vector<ConstraintSpec>& constraint_specs) {
+                      const StudyOptions& options, const std::vector<ConstraintSpec>& constraint_specs,
+                      const ParetoSpec* pareto) {
   const auto start_time = std::chrono::steady_clock::now();
   const std::vector<CoefficientSpec> coefficients = resolve_coefficients(coefficient_specs);
   validate(optimizer, static_cast<int>(coefficients.size()), "optimizer");
   validate(constraint_specs, optimizer, "constraints");
+  if (pareto != nullptr) validate(*pareto, optimizer, "pareto");
 
   StudyResult result;
   std::vector<double> lower, upper;
@@ -219,9 +227,10 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
   CoefficientValues paper;
   for (Coefficient c : result.names) paper.push_back({c, paper_value(c)});
 
-  // Thresholds relative to the paper need its training evaluation first.
+  // Thresholds relative to the paper, and a Pareto scan's scales, need its
+  // training evaluation first.
   ConstraintSet constraints;
-  if (needs_paper_reference(constraint_specs)) {
+  if (needs_paper_reference(constraint_specs) || pareto != nullptr) {
     result.paper_training = report(training, paper, cancel, constraints, optimizer.failed_objective);
     if (cancel.cancelled()) {
       result.paper_training.reset();
@@ -232,7 +241,9 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
       return result;
     }
     if (result.paper_training->failed) {
-      throw std::runtime_error("the constraints relative to the paper need its training evaluation, which failed: " +
+      throw std::runtime_error(std::string(pareto != nullptr ? "a Pareto scan's scales"
+                                                             : "the constraints relative to the paper") +
+                               " need the paper's training evaluation, which failed: " +
                                result.paper_training->message);
     }
     constraints = ConstraintSet(constraint_specs, &result.paper_training->value.components);
@@ -245,29 +256,51 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
   result.constraints = constraint_specs;
   result.constraint_thresholds = constraints.thresholds();
 
-  detail::EvaluationRecorder recorder(result.names, training, *store, options.observer, cancel,
-                                      optimizer.failed_objective, constraints);
   const OptimizerBox box{lower, upper};
-  const OptimizerRun main = run_optimizer(optimizer.algorithm, optimizer.stopping, optimizer, box,
-                                          result.start, constraints, recorder, 0);
-  result.result = main.result;
-  result.message = main.message;
-  if (optimizer.polish && !recorder.cancelled() && recorder.best()) {
-    const OptimizerRun polish = run_optimizer(*optimizer.polish, optimizer.polish_stopping, optimizer, box,
-                                              recorder.best()->coefficients, constraints, recorder, 1);
-    result.polish_result = polish.result;
-    if (!polish.message.empty())
-      result.message += (result.message.empty() ? "" : "; ") + polish.message;
+  std::optional<detail::ScalarisedObjective> scalarised;
+  if (pareto != nullptr) {
+    scalarised.emplace(training, *pareto, detail::pareto_scales(*pareto, result.paper_training->value.components));
+  }
+  detail::EvaluationRecorder recorder(result.names, scalarised ? static_cast<Objective&>(*scalarised) : training,
+                                      *store, options.observer, cancel, optimizer.failed_objective, constraints);
+  if (pareto != nullptr) {
+    result.pareto = detail::run_pareto_scan(*pareto, optimizer, box, result.start, constraints,
+                                            result.paper_training->value.components, *scalarised, recorder, *store);
+    result.result = result.pareto->runs.empty() ? OptimizerResult::ForcedStop : result.pareto->runs.back().result;
+    for (const ParetoRun& run : result.pareto->runs) {
+      if (!is_success(run.result) && run.result != OptimizerResult::ForcedStop) result.result = run.result;
+    }
+    result.message = result.pareto->runs.empty() ? "" : result.pareto->runs.back().message;
+  } else {
+    const OptimizerRun main = run_optimizer(optimizer.algorithm, optimizer.stopping, optimizer, box,
+                                            result.start, constraints, recorder, 0);
+    result.result = main.result;
+    result.message = main.message;
+    if (optimizer.polish && !recorder.cancelled() && recorder.best()) {
+      const OptimizerRun polish = run_optimizer(*optimizer.polish, optimizer.polish_stopping, optimizer, box,
+                                                recorder.best()->coefficients, constraints, recorder, 1);
+      result.polish_result = polish.result;
+      if (!polish.message.empty())
+        result.message += (result.message.empty() ? "" : "; ") + polish.message;
+    }
   }
 
   result.cancelled = recorder.cancelled() || cancel.cancelled();
   result.best = recorder.best();
+  if (result.pareto) {  // the front's knee is the scan's answer
+    result.best.reset();
+    if (result.pareto->knee_index) {
+      for (const EvaluationRecord& r : store->load()) {
+        if (r.index == *result.pareto->knee_index) result.best = r;
+      }
+    }
+  }
   result.fitted = result.best ? result.best->coefficients : result.start;
   apply_coefficients(result.fitted_coefficients, values_of(result.names, result.fitted));
   result.evaluations = recorder.evaluations();
   result.failed_evaluations = recorder.failed();
   result.infeasible_evaluations = recorder.infeasible();
-  if (!constraints.empty() && !result.best && recorder.evaluations() > recorder.failed()) {
+  if (!constraints.empty() && !result.best && recorder.evaluations() > recorder.failed() && !result.cancelled) {
     result.message += std::string(result.message.empty() ? "" : "; ") +
                       "no evaluation satisfied the constraints; fitted is the start";
   }

@@ -33,6 +33,7 @@
 #include "floatarm/study/evaluation_store.hpp"
 #include "floatarm/study/grid_objective.hpp"
 #include "floatarm/study/optimizer_spec.hpp"
+#include "floatarm/study/pareto_scan.hpp"
 
 namespace floatarm::study {
 
@@ -43,6 +44,7 @@ struct StudySpec {
   ObjectiveSpec objective;
   OptimizerSpec optimizer;
   std::vector<ConstraintSpec> constraints;  // on the training evaluation (constraints.hpp)
+  std::optional<ParetoSpec> pareto;         // a multi-objective study (pareto_scan.hpp)
 };
 
 // Calls on the thread running run_study.
@@ -97,6 +99,11 @@ struct StudyResult {
   std::vector<ConstraintSpec> constraints;
   std::vector<double> constraint_thresholds;  // resolved: the limit, or limit × the paper's
 
+  // A multi-objective study: its runs, front and hypervolume. `best` and
+  // `fitted` are then the front's knee, and `result` the last run's code (or
+  // the first failing one's).
+  std::optional<ParetoResult> pareto;
+
   // The paper's coefficients (for the fitted names; the rest as in each sweep)
   // and the fitted ones, on the training and validation objectives. Absent when
   // cancelled or when there is no validation objective.
@@ -124,6 +131,7 @@ StudyResult run_study(const StudySpec& spec, const StudyOptions& options = {});
 StudyResult run_study(const std::vector<CoefficientSpec>& coefficients,
                       const OptimizerSpec& optimizer, Objective& training, Objective* validation,
                       const StudyOptions& options = {},
-                      const std::vector<ConstraintSpec>& constraints = {});
+                      const std::vector<ConstraintSpec>& constraints = {},
+                      const ParetoSpec* pareto = nullptr);
 
 }  // namespace floatarm::study
