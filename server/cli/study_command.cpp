@@ -129,6 +129,35 @@ std::string constraints_text(const study::StudyResult& r) {
   return out.str();
 }
 
+// A multi-objective study's front: its size and hypervolume, then each point.
+std::string pareto_text(const study::StudyResult& r) {
+  if (!r.pareto) return "";
+  const study::ParetoResult& p = *r.pareto;
+  std::ostringstream out;
+  out << "pareto: " << study::to_string(p.method) << " over";
+  for (study::Metric m : p.objectives) out << ' ' << study::to_string(m);
+  out << ", " << p.runs.size() << " runs, a front of " << p.front.size() << " points\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "hypervolume %.6g (the paper's point alone: %.6g), normalised by the paper's values, to the reference",
+                p.hypervolume, p.paper_hypervolume);
+  out << line;
+  for (double v : p.reference) out << ' ' << codec::format_number(v);
+  out << "\n  index";
+  for (study::Metric m : p.objectives) out << "  " << study::to_string(m);
+  out << (p.knee_index ? "  (* = the knee, the fitted point)\n" : "\n");
+  // At most 30 rows on the terminal, spread along the front; --output-json has them all.
+  const std::size_t shown = std::min<std::size_t>(p.front.size(), 30);
+  for (std::size_t row = 0; row < shown; ++row) {
+    const study::ParetoPoint& q = p.front[shown < 2 ? row : row * (p.front.size() - 1) / (shown - 1)];
+    out << "  " << q.index;
+    for (double v : q.objectives) out << "  " << codec::format_number(v);
+    if (p.knee_index && *p.knee_index == q.index) out << "  *";
+    out << '\n';
+  }
+  if (shown < p.front.size()) out << "  (" << shown << " of " << p.front.size() << " points; all in --output-json)\n";
+  return out.str();
+}
+
 std::string summary_text(const study::StudyResult& r) {
   std::ostringstream out;
   char line[256];
@@ -140,7 +169,7 @@ std::string summary_text(const study::StudyResult& r) {
     out << r.infeasible_evaluations << " evaluations violated a constraint\n";
   }
   if (!r.message.empty()) out << "message: " << r.message << '\n';
-  out << constraints_text(r);
+  out << constraints_text(r) << pareto_text(r);
   out << "coefficient      paper        fitted\n";
   for (std::size_t i = 0; i < r.names.size(); ++i) {
     std::snprintf(line, sizeof line, "  %-10s %12.6g %12.6g\n", std::string(study::to_string(r.names[i])).c_str(),
@@ -163,7 +192,7 @@ int run(const ParsedArguments& args) {
 
   study::InMemoryEvaluationStore store;
   study::InMemoryEvaluationCache cache;
-  Progress progress(names, document.study.optimizer.stopping.max_evaluations);
+  Progress progress(names, static_cast<long>(study::max_evaluations(document.study)));
   study::StudyOptions options;
   options.threads = document.threads;
   options.store = &store;

@@ -179,6 +179,12 @@ void validate(const StudySpec& spec) {
   if (spec.pareto) validate(*spec.pareto, spec.optimizer, "pareto");
 }
 
+std::uint64_t max_evaluations(const StudySpec& spec) {
+  const auto budget = [](const StoppingCriteria& s) { return static_cast<std::uint64_t>(std::max(0, s.max_evaluations)); };
+  const std::uint64_t runs = spec.pareto ? weight_count(spec.pareto->objectives.size(), spec.pareto->divisions) : 1;
+  return budget(spec.optimizer.stopping) * runs + (spec.optimizer.polish ? budget(spec.optimizer.polish_stopping) : 0);
+}
+
 StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
   validate(spec);
   std::unique_ptr<InMemoryEvaluationCache> own_cache;

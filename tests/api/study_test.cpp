@@ -283,6 +283,60 @@ TEST_F(Studies, TheBestIsTheLowestFeasibleEvaluation) {
   EXPECT_GT(study["result"]["infeasible_evaluations"].get<int>(), 0);
 }
 
+// A two-objective study over HTTP: three weights, the front in the result,
+// checked against the evaluations served (nothing on it is dominated by any
+// of them, and every evaluation off it is dominated by a point on it).
+TEST_F(Studies, AParetoScanServesItsFront) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  doc["optimizer"] = {{"algorithm", "COBYLA"}, {"maxeval", 6}};
+  doc["pareto"] = {{"objectives", {"first_error_mean_m", "mean_energy_J"}}, {"divisions", 2}};
+  Json accepted = submit(http, "/api/v1/studies", doc.dump());
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+  const std::string url = url_of("studies", accepted["id"]);
+  auto [study, final] = wait_for_state(http, url, 90s);
+  ASSERT_TRUE(final) << study.dump();
+  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  EXPECT_EQ(study["maxeval"], 3 * 6);  // maxeval per weight
+  Json& pareto = study["result"]["pareto"];
+  ASSERT_TRUE(pareto.is_object()) << study["result"].dump();
+  EXPECT_EQ(pareto["runs"].size(), 3u);
+  EXPECT_EQ(pareto["hypervolume_history"].size(), 3u);
+  EXPECT_EQ(pareto["objectives"], Json({"first_error_mean_m", "mean_energy_J"}));
+
+  Json items = http.get(url + "/evaluations").json()["items"];
+  const auto point = [](Json& e) {
+    return std::pair{e["components"]["first_error_mean_m"].get<double>(), e["components"]["mean_energy_J"].get<double>()};
+  };
+  const auto dominates = [](std::pair<double, double> a, std::pair<double, double> b) {
+    return a.first <= b.first && a.second <= b.second && (a.first < b.first || a.second < b.second);
+  };
+  std::set<long long> on_front;
+  ASSERT_FALSE(pareto["front"].empty());
+  for (Json& q : pareto["front"]) {
+    const auto index = q["index"].get<std::size_t>();
+    on_front.insert(static_cast<long long>(index));
+    ASSERT_LT(index, items.size());
+    const auto p = point(items[index]);
+    EXPECT_EQ(q["objectives"][0].get<double>(), p.first);
+    EXPECT_EQ(q["objectives"][1].get<double>(), p.second);
+    for (Json& e : items) EXPECT_FALSE(dominates(point(e), p)) << e.dump() << " dominates " << q.dump();
+  }
+  for (Json& e : items) {
+    if (on_front.count(e["index"].get<long long>())) continue;
+    bool dominated_or_equal = false;
+    for (Json& q : pareto["front"]) {
+      const auto f = point(items[q["index"].get<std::size_t>()]);
+      dominated_or_equal = dominated_or_equal || dominates(f, point(e)) || f == point(e);
+    }
+    EXPECT_TRUE(dominated_or_equal) << e.dump();
+  }
+  ASSERT_TRUE(pareto["knee_index"].is_number());
+  EXPECT_EQ(study["result"]["best"]["index"], pareto["knee_index"]);
+  EXPECT_GE(pareto["hypervolume"].get<double>(), pareto["paper_hypervolume"].get<double>() - 1e-12);
+}
+
 TEST_F(Studies, AConstraintTheAlgorithmCannotTakeIs422NamingTheField) {
   start_server();
   Api http = api();

@@ -137,6 +137,53 @@ TEST(JsonStudy, ConstraintsRoundTripAndNameTheirField) {
             "SBPLX does not handle constraints; choose COBYLA, ISRES or AUGLAG");
 }
 
+TEST(JsonStudy, AParetoScanRoundTripsAndNamesItsField) {
+  const StudyDocument d = study_document_from_json(parse_json(R"({
+    "training": {},
+    "pareto": {"objectives": ["first_error_mean_m", "mean_energy_J"], "method": "weighted_sum",
+               "divisions": 4, "augmentation": 0.01, "reference": [0.5, 30000]}})"));
+  ASSERT_TRUE(d.study.pareto.has_value());
+  EXPECT_EQ(d.study.pareto->objectives, (std::vector<study::Metric>{study::Metric::FirstErrorMean,
+                                                                    study::Metric::MeanEnergy}));
+  EXPECT_EQ(d.study.pareto->method, study::Scalarisation::WeightedSum);
+  EXPECT_EQ(d.study.pareto->divisions, 4);
+  EXPECT_EQ(d.study.pareto->reference, (std::vector<double>{0.5, 30000.0}));
+  const Json encoded = study_document_to_json(d);
+  EXPECT_EQ(format_json(study_document_to_json(study_document_from_json(encoded))), format_json(encoded));
+  EXPECT_EQ(study::max_evaluations(d.study), 200u * 5u);  // maxeval per weight
+
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {}})"), "pareto.objectives");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_energy_J"]}})"), "pareto.objectives");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_energy_J", "x"]}})"),
+            "pareto.objectives[1]");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_energy_J", "mean_energy_J"]}})"),
+            "pareto.objectives[1]");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_servos", "mean_energy_J"], "method": "x"}})"),
+            "pareto.method");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_servos", "mean_energy_J"], "divisions": 1.5}})"),
+            "pareto.divisions");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_servos", "mean_energy_J"], "divisions": 500}})"),
+            "pareto.divisions");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_servos", "mean_energy_J"], "reference": [1]}})"),
+            "pareto.reference");
+  EXPECT_EQ(error_field(R"({"training": {}, "pareto": {"objectives": ["mean_servos", "mean_energy_J"], "bogus": 1}})"),
+            "pareto.bogus");
+  // The server's budget counts every weight's run.
+  const StudyDocument big = study_document_from_json(parse_json(R"({
+    "training": {"axes": {"mass_ratios": [3, 25]}},
+    "optimizer": {"maxeval": 100},
+    "pareto": {"objectives": ["first_error_mean_m", "mean_energy_J"]}})"));
+  const std::uint64_t points = study::point_count(big.study.training);
+  EXPECT_NO_THROW(check_evaluation_budget(big.study, 100 * 11 * points));
+  try {
+    check_evaluation_budget(big.study, 100 * 11 * points - 1);
+    ADD_FAILURE() << "100 evaluations x 11 weights of the grid are over the limit";
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "optimizer.maxeval");
+    EXPECT_NE(std::string(e.what()).find("11 weights"), std::string::npos) << e.what();
+  }
+}
+
 std::string error_message(const std::string& text) {
   try {
     study_document_from_json(parse_json(text));

@@ -9,7 +9,6 @@
 #include "floatarm/server/codec/json_study.hpp"
 
 namespace floatarm::server::codec {
-namespace {
 
 study::Metric read_metric(const Json& value, const std::string& path) {
   const std::string name = read_string(value, path);
@@ -20,8 +19,6 @@ study::Metric read_metric(const Json& value, const std::string& path) {
   }
   throw core::SpecError(path, "must be one of " + listed + " (got \"" + escape_control(name) + "\")");
 }
-
-}  // namespace
 
 std::vector<study::ConstraintSpec> constraints_from_json(const Json& value, const std::string& path) {
   const Json& array = read_array(value, path);

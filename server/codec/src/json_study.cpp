@@ -109,6 +109,7 @@ bool read_study_members(ObjectReader& reader, study::StudySpec& spec) {
   if (const Json* o = reader.get("objective")) spec.objective = objective_from_json(*o, reader.path_of("objective"));
   if (const Json* o = reader.get("optimizer")) spec.optimizer = optimizer_from_json(*o, reader.path_of("optimizer"));
   if (const Json* k = reader.get("constraints")) spec.constraints = constraints_from_json(*k, reader.path_of("constraints"));
+  if (const Json* p = reader.get("pareto"); p && !p->is_null()) spec.pareto = pareto_from_json(*p, reader.path_of("pareto"));
   return c != nullptr && c->is_object();
 }
 
@@ -289,6 +290,7 @@ Json study_to_json(const study::StudySpec& spec) {
   out["objective"] = objective_to_json(spec.objective);
   out["optimizer"] = optimizer_to_json(spec.optimizer);
   out["constraints"] = constraints_to_json(spec.constraints);
+  out["pareto"] = spec.pareto ? pareto_to_json(*spec.pareto) : Json(nullptr);
   return out;
 }
 
@@ -307,7 +309,10 @@ StudyDocument study_document_from_json(const Json& value) {
 void check_evaluation_budget(const study::StudySpec& spec, std::uint64_t max_points) {
   const std::uint64_t points = study::point_count(spec.training);
   const study::OptimizerSpec& o = spec.optimizer;
-  const auto main = static_cast<std::uint64_t>(o.stopping.max_evaluations);
+  // A Pareto scan runs maxeval once per weight.
+  const std::uint64_t runs =
+      spec.pareto ? study::weight_count(spec.pareto->objectives.size(), spec.pareto->divisions) : 1;
+  const auto main = static_cast<std::uint64_t>(o.stopping.max_evaluations) * runs;
   const auto polish = o.polish ? static_cast<std::uint64_t>(o.polish_stopping.max_evaluations) : 0;
   if (points > max_points) return;  // the sweep itself is over the limit: the service says so
   const auto over = [&](std::uint64_t evaluations, const std::string& field, const std::string& what) {
@@ -319,7 +324,10 @@ void check_evaluation_budget(const study::StudySpec& spec, std::uint64_t max_poi
                               std::to_string(max_points / points) + " evaluations",
                           core::SpecError::Kind::OverLimit);
   };
-  over(main, "optimizer.maxeval", std::to_string(main));
+  over(main, "optimizer.maxeval",
+       runs > 1 ? std::to_string(o.stopping.max_evaluations) + " × " + std::to_string(runs) + " weights = " +
+                      std::to_string(main)
+                : std::to_string(main));
   over(main + polish, "optimizer.polish_stopping.maxeval",
        std::to_string(main) + " + " + std::to_string(polish) + " (polish)");
 }
@@ -411,6 +419,7 @@ Json study_result_to_json(const study::StudyResult& r) {
     constraints[j]["threshold"] = number_or_null(r.constraint_thresholds[j]);
   }
   out["constraints"] = std::move(constraints);
+  out["pareto"] = r.pareto ? pareto_result_to_json(*r.pareto, r.names) : Json(nullptr);
   out["replayed"] = r.replayed;
   out["discarded"] = r.discarded;
   out["wall_time_s"] = r.wall_time_s;

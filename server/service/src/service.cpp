@@ -153,8 +153,7 @@ codec::Submitted Service::submit_study(std::string_view body, Key idempotency_ke
     check_time_budget(grid_of(*spec.validation, "validation"), limits_.max_simulated_time_s,
                       "validation");
   }
-  const auto maxeval =
-      static_cast<std::uint64_t>(std::max(0, spec.optimizer.stopping.max_evaluations));
+  const std::uint64_t maxeval = study::max_evaluations(spec);
   return admitted(store_.admit_study(codec::encode_study(spec), maxeval, limits_.queue_limit, key),
                   key, "studies", 1);
 }

@@ -122,6 +122,10 @@ std::vector<CoefficientSpec> resolve_coefficients(const std::vector<CoefficientS
 // Validates everything run_study would (SpecError with the field path).
 void validate(const StudySpec& spec);
 
+// The most evaluations the study asks for: maxeval per run (one run, or one
+// per weight of a Pareto scan) plus the polish's; what progress counts to.
+std::uint64_t max_evaluations(const StudySpec& spec);
+
 // The grid study: GridObjectives on spec.training and spec.validation.
 StudyResult run_study(const StudySpec& spec, const StudyOptions& options = {});
 

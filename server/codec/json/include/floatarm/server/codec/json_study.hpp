@@ -8,7 +8,8 @@
 //    "optimizer": {"algorithm", "maxeval", "maxtime_s", "ftol_rel", "xtol_rel",
 //                  "local_algorithm", "local_stopping", "polish", "polish_stopping",
 //                  "seed", "population", "failed_objective"},
-//    "constraints": [{"metric", "at_most" | "at_least", "reference"}, ...]}
+//    "constraints": [{"metric", "at_most" | "at_least", "reference"}, ...],
+//    "pareto": {"objectives", "method", "divisions", "augmentation", "reference"}}
 // Absent members take the structs' defaults. Unknown fields are rejected and
 // every error names its full path (`optimizer.algorithm`, `training.axes`).
 #include <cstdint>
@@ -51,6 +52,11 @@ Json coefficient_specs_to_json(const std::vector<study::CoefficientSpec>& coeffi
 std::vector<study::ConstraintSpec> constraints_from_json(const Json& constraints,
                                                          const std::string& path = "constraints");
 Json constraints_to_json(const std::vector<study::ConstraintSpec>& constraints);
+// A metric of the evaluation vector by name (study/metrics.hpp); the error lists them.
+study::Metric read_metric(const Json& value, const std::string& path);
+study::ParetoSpec pareto_from_json(const Json& pareto, const std::string& path = "pareto");
+Json pareto_to_json(const study::ParetoSpec& pareto);
+Json pareto_result_to_json(const study::ParetoResult& result, const std::vector<study::Coefficient>& names);
 
 // The objective's components (a stored evaluation's components_json and the
 // API's "components"); read back with NaN for null.
