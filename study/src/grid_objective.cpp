@@ -8,6 +8,7 @@
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/core/update_schedule.hpp"
+#include "floatarm/study/metrics.hpp"
 #include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
@@ -49,16 +50,16 @@ double first_movement_c_f(const SweepGrid& grid, const PointResult& p) {
       .c_f_percent;
 }
 
-}  // namespace
-
-ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& grid,
-                                    const std::vector<PointResult>& points) {
+// J and the evaluation vector over `points` (any subset of the grid's).
+ObjectiveValue value_of_points(const ObjectiveSpec& spec, const SweepGrid& grid,
+                               const std::vector<const PointResult*>& points) {
   ObjectiveValue out;
   ObjectiveComponents& c = out.components;
   std::vector<double> first_errors, final_errors, updates, energy, servos, displacement, rotation;
   std::vector<double> c_f;
   std::string first_failure;
-  for (const PointResult& p : points) {
+  for (const PointResult* point : points) {
+    const PointResult& p = *point;
     ++c.points;
     if (p.failed) {
       ++c.failed_points;
@@ -107,6 +108,38 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& 
   }
   out.value = c.error_m + spec.num_updates_weight_m * c.mean_num_updates +
               spec.energy_weight_m_per_J * c.mean_energy_J + spec.servos_weight_m * c.mean_servos;
+  return out;
+}
+
+}  // namespace
+
+ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& grid,
+                                    const std::vector<PointResult>& points) {
+  std::vector<const PointResult*> all;
+  for (const PointResult& p : points) all.push_back(&p);
+  ObjectiveValue out = value_of_points(spec, grid, all);
+  // The same metrics per mass ratio, when the grid has several (ascending).
+  std::vector<double> mass_ratios;
+  for (const PointResult& p : points) mass_ratios.push_back(p.point.mass_ratio);
+  std::sort(mass_ratios.begin(), mass_ratios.end());
+  mass_ratios.erase(std::unique(mass_ratios.begin(), mass_ratios.end()), mass_ratios.end());
+  if (mass_ratios.size() < 2) return out;
+  for (double mass_ratio : mass_ratios) {
+    std::vector<const PointResult*> group;
+    for (const PointResult& p : points) {
+      if (p.point.mass_ratio == mass_ratio) group.push_back(&p);
+    }
+    MassRatioMetrics m;
+    m.mass_ratio = mass_ratio;
+    m.points = group.size();
+    try {
+      const ObjectiveComponents c = value_of_points(spec, grid, group).components;
+      for (const MetricInfo& info : kMetricTable) m.metrics.push_back(c.*info.member);
+    } catch (const std::runtime_error&) {  // every point of the group failed
+      m.metrics.assign(kMetricTable.size(), std::numeric_limits<double>::quiet_NaN());
+    }
+    out.components.by_mass_ratio.push_back(std::move(m));
+  }
   return out;
 }
 

@@ -279,7 +279,18 @@ TEST_F(Durability, APointAtItsLastAttemptIsAbandonedNotRetried) {
   for (Json& item : retried["items"]) EXPECT_EQ(item["attempts"], 1) << item.dump();
 }
 
-TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
+// Every study kind (issue 14 §9): one optimiser run, a constrained run, and a
+// Pareto scan (a run per weight, each warm-started from the one before).
+struct StudyKind {
+  const char* name;
+  const char* extra;  // members merged into the document
+  std::size_t evaluations;  // what an uninterrupted run records, at most
+  std::size_t kill_after;   // evaluations recorded before the kill
+};
+
+class DurableStudies : public ApiTest, public ::testing::WithParamInterface<StudyKind> {};
+
+TEST_P(DurableStudies, KillNineDuringAStudyResumesFromItsEvaluations) {
   start_server();
   Api http = api();
   Json doc = Json::parse(R"({
@@ -290,16 +301,18 @@ TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
     "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
     "optimizer": {"algorithm": "BOBYQA", "maxeval": 16}
   })");
+  doc.merge_patch(Json::parse(GetParam().extra));
+  const std::size_t at_most = GetParam().evaluations;
   Json accepted = submit(http, "/api/v1/studies", doc.dump());
-  ASSERT_TRUE(accepted.contains("id"));
+  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
   const std::string url = url_of("studies", accepted["id"]);
   auto [early, some] = poll_until(
       [&] { return http.get(url + "/evaluations").json(); },
-      [](Json& p) { return p["items"].is_array() && p["items"].size() >= 3; }, 60s, 5ms);
+      [](Json& p) { return p["items"].is_array() && p["items"].size() >= GetParam().kill_after; }, 60s, 5ms);
   ASSERT_TRUE(some) << early.dump();
   server().kill9();
   ASSERT_NE(http.get(url).status, 200) << "the server is gone";
-  ASSERT_LT(early["items"].size(), 16u) << "the study finished before the kill";
+  ASSERT_LT(early["items"].size(), at_most) << "the study finished before the kill";
 
   start_server();
   Api again = api();
@@ -311,6 +324,7 @@ TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
   Json& items = all["items"];
   ASSERT_TRUE(items.is_array());
   EXPECT_EQ(study["evaluations"], items.size());
+  EXPECT_LE(items.size(), at_most);
   for (std::size_t i = 0; i < items.size(); ++i) EXPECT_EQ(items[i]["index"], i);
   // The evaluations recorded before the kill are kept as they were (replayed
   // from the store, not recomputed: even their wall times are the same).
@@ -323,7 +337,8 @@ TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
   EXPECT_GE(study["result"]["replayed"].get<std::size_t>(), early["items"].size())
       << study["result"].dump();
   EXPECT_EQ(study["result"]["discarded"], 0) << study["result"].dump();
-  // And the whole sequence is the one an uninterrupted run asks for.
+  // And the whole sequence is the one an uninterrupted run asks for, with the
+  // same answer: the best point, the constraints' verdicts, the front.
   const fs::path file = write("study.json", doc.dump());
   const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(),
                               file.string()});
@@ -333,8 +348,28 @@ TEST_F(Durability, KillNineDuringAStudyResumesFromItsEvaluations) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"])
         << "evaluation " << i;
+    EXPECT_EQ(items[i]["phase"], expected["evaluation_records"][i]["phase"]) << "evaluation " << i;
+    EXPECT_EQ(items[i]["feasible"], expected["evaluation_records"][i]["feasible"]) << "evaluation " << i;
+    EXPECT_EQ(items[i]["constraint_violations"], expected["evaluation_records"][i]["constraint_violations"])
+        << "evaluation " << i;
   }
+  EXPECT_EQ(study["result"]["best"]["coefficients"], expected["best"]["coefficients"]);
+  EXPECT_EQ(study["result"]["pareto"], expected["pareto"]);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryKind, DurableStudies,
+    ::testing::Values(StudyKind{"one_run", "{}", 16, 3},
+                      StudyKind{"constrained",
+                                R"({"optimizer": {"algorithm": "COBYLA", "maxeval": 16},
+                                    "constraints": [{"metric": "max_num_updates", "at_most": 14}]})",
+                                16, 3},
+                      StudyKind{"pareto",
+                                R"({"optimizer": {"algorithm": "SBPLX", "maxeval": 6},
+                                    "pareto": {"objectives": ["first_error_mean_m", "mean_energy_J"],
+                                               "divisions": 2}})",
+                                18, 8}),  // in the second weight's run
+    [](const ::testing::TestParamInfo<StudyKind>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace floatarm::apitest

@@ -205,7 +205,7 @@ TEST(JsonStudy, AnUnknownNameListsTheChoices) {
 }
 
 TEST(JsonStudy, ExamplesDecode) {
-  for (const char* name : {"studies/default-study.json", "studies/tiny-study.json"}) {
+  for (const char* name : {"studies/default-study.json", "studies/tiny-study.json", "studies/retune.json"}) {
     SCOPED_TRACE(name);
     const StudyDocument d = study_document_from_json(read_example(name));
     EXPECT_FALSE(d.study.coefficients.empty());

@@ -10,6 +10,7 @@
 
 #include "floatarm/core/scenario_runner.hpp"
 #include "floatarm/core/spec_error.hpp"
+#include "floatarm/study/metrics.hpp"
 #include "study_fixtures.hpp"
 
 namespace floatarm::study {
@@ -166,6 +167,37 @@ TEST(GridObjective, NoHeuristicScheduleNoCf) {
   EXPECT_TRUE(std::isnan(v.min_c_f_percent));
   EXPECT_EQ(v.linear_fallback_share, 0.0);
   EXPECT_FALSE(std::isnan(v.first_error_mean_m));
+}
+
+}  // namespace
+}  // namespace floatarm::study
+
+namespace floatarm::study {
+namespace {
+
+// Per mass ratio: each group's metrics are those of a grid of its points alone.
+TEST(GridObjective, TheMetricsPerMassRatioAreThoseOfEachMassRatiosGrid) {
+  SweepSpec both = testing::tiny_sweep();
+  both.axes.mass_ratios = ValueList{3.0, 25.0};
+  const ObjectiveComponents v = GridObjective(both, ObjectiveSpec{}).evaluate({}, kNever).components;
+  ASSERT_EQ(v.by_mass_ratio.size(), 2u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    SweepSpec alone = testing::tiny_sweep();
+    alone.axes.mass_ratios = ValueList{g == 0 ? 3.0 : 25.0};
+    const ObjectiveComponents a = GridObjective(alone, ObjectiveSpec{}).evaluate({}, kNever).components;
+    EXPECT_TRUE(a.by_mass_ratio.empty());  // one mass ratio: no groups
+    EXPECT_EQ(v.by_mass_ratio[g].mass_ratio, g == 0 ? 3.0 : 25.0);
+    EXPECT_EQ(v.by_mass_ratio[g].points, 2u);
+    ASSERT_EQ(v.by_mass_ratio[g].metrics.size(), kMetricTable.size());
+    for (std::size_t i = 0; i < kMetricTable.size(); ++i) {
+      const double expected = a.*kMetricTable[i].member;
+      if (std::isnan(expected)) {
+        EXPECT_TRUE(std::isnan(v.by_mass_ratio[g].metrics[i])) << kMetricTable[i].name;
+      } else {
+        EXPECT_DOUBLE_EQ(v.by_mass_ratio[g].metrics[i], expected) << kMetricTable[i].name;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -346,6 +346,15 @@ Json objective_components_to_json(const study::ObjectiveComponents& c) {
   components["failed_points"] = c.failed_points;
   components["unfinished_points"] = c.unfinished_points;
   components["reached_points"] = c.reached_points;
+  Json groups = Json::array();
+  for (const study::MassRatioMetrics& g : c.by_mass_ratio) {
+    Json group = {{"mass_ratio", g.mass_ratio}, {"points", g.points}};
+    for (std::size_t i = 0; i < study::kMetricTable.size() && i < g.metrics.size(); ++i) {
+      group[std::string(study::kMetricTable[i].name)] = number_or_null(g.metrics[i]);
+    }
+    groups.push_back(std::move(group));
+  }
+  components["by_mass_ratio"] = std::move(groups);
   return components;
 }
 
@@ -365,6 +374,20 @@ study::ObjectiveComponents objective_components_from_json(const Json& components
   c.failed_points = components.value("failed_points", std::uint64_t{0});
   c.unfinished_points = components.value("unfinished_points", std::uint64_t{0});
   c.reached_points = components.value("reached_points", std::uint64_t{0});
+  if (const auto groups = components.find("by_mass_ratio"); groups != components.end() && groups->is_array()) {
+    for (const Json& group : *groups) {
+      if (!group.is_object()) continue;
+      study::MassRatioMetrics g;
+      g.mass_ratio = group.value("mass_ratio", std::numeric_limits<double>::quiet_NaN());
+      g.points = group.value("points", std::uint64_t{0});
+      for (const study::MetricInfo& m : study::kMetricTable) {
+        const auto it = group.find(m.name);
+        g.metrics.push_back(it != group.end() && it->is_number() ? it->get<double>()
+                                                                 : std::numeric_limits<double>::quiet_NaN());
+      }
+      c.by_mass_ratio.push_back(std::move(g));
+    }
+  }
   return c;
 }
 

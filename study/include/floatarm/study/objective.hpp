@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "floatarm/study/cancellation.hpp"
 #include "floatarm/study/coefficients.hpp"
@@ -18,6 +19,14 @@ namespace floatarm::study {
 // leaves the ones it has no use for at their defaults. The error statistics
 // are over every point's e_i (grid_objective.hpp: a failed point counts with
 // the penalty); the means over the points that ran.
+// The metrics of the points of one mass ratio, in kMetricTable's order
+// (metrics.hpp); NaN where every point of it failed.
+struct MassRatioMetrics {
+  double mass_ratio = 0.0;
+  std::uint64_t points = 0;
+  std::vector<double> metrics;
+};
+
 struct ObjectiveComponents {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   double error_m = kNaN;  // the objective's own statistic of the error
@@ -37,6 +46,9 @@ struct ObjectiveComponents {
   std::uint64_t failed_points = 0;      // the run threw: penalty error
   std::uint64_t unfinished_points = 0;  // the first movement ended early
   std::uint64_t reached_points = 0;
+  // The metrics per mass ratio, ascending, when the grid has several (for
+  // sensitivity per band of R_M and leave-one-mass-ratio-out validation).
+  std::vector<MassRatioMetrics> by_mass_ratio;
 };
 
 struct ObjectiveValue {
