@@ -7,6 +7,7 @@
 // stopped in TearDown (SIGTERM, a clean exit expected) or killed by its
 // destructor, whatever happened.
 
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -184,10 +185,14 @@ class ScaleTest : public ApiTest {
     const CliRun cli = run_cli({"study", "--output-json", (dir_ / "cli.json").string(), file.string()});
     ASSERT_EQ(cli.exit_code, 0) << cli.err;
     const Json expected = Json::parse(read_file(dir_ / "cli.json"));
-    ASSERT_EQ(expected["evaluation_records"].size(), items.size());
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      EXPECT_EQ(items[i]["coefficients"], expected["evaluation_records"][i]["coefficients"]) << "evaluation " << i;
+    // Where the two first differ says what diverged (the coefficients asked, or a grid's value).
+    const Json& records = expected["evaluation_records"];
+    for (std::size_t i = 0; i < std::min(items.size(), records.size()); ++i) {
+      ASSERT_EQ(items[i]["coefficients"], records[i]["coefficients"]) << "evaluation " << i;
+      ASSERT_EQ(items[i]["objective"], records[i]["objective"]["value"])
+          << "evaluation " << i << ": " << items[i].dump() << "\nuninterrupted: " << records[i].dump();
     }
+    ASSERT_EQ(records.size(), items.size());
     ASSERT_TRUE(study["best"].is_object()) << study.dump();
     EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
     EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
