@@ -12,6 +12,7 @@
 #include "evaluation_recorder.hpp"
 #include "optimizer_runs.hpp"
 #include "pareto_driver.hpp"
+#include "sensitivity_driver.hpp"
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/field_registry.hpp"
 #include "floatarm/study/optimizer.hpp"
@@ -81,6 +82,19 @@ void check_fitted_axes(const SweepSpec& sweep, const std::vector<CoefficientSpec
         throw SpecError(prefix + ".axes.fields[" + std::to_string(i) + "].path",
                         path + " is fitted by the study; an axis on it would override the fit");
       }
+    }
+  }
+}
+
+// The goals together: each valid, and no two that exclude each other.
+void validate(const StudyGoals& goals, const OptimizerSpec& optimizer, std::size_t coefficients) {
+  validate(goals.constraints, optimizer, "constraints");
+  if (goals.pareto) validate(*goals.pareto, optimizer, "pareto");
+  if (goals.sensitivity) {
+    validate(*goals.sensitivity, coefficients, "sensitivity");
+    if (goals.pareto) throw SpecError("sensitivity", "a study is a Pareto scan or a sensitivity study, not both");
+    if (!goals.constraints.empty()) {
+      throw SpecError("constraints", "a sensitivity study evaluates a fixed design; it takes no constraints");
     }
   }
 }
@@ -175,11 +189,13 @@ void validate(const StudySpec& spec) {
   check_fitted_axes(spec.training, coefficients, "training");
   if (spec.validation) check_fitted_axes(*spec.validation, coefficients, "validation");
   validate(spec.optimizer, static_cast<int>(coefficients.size()), "optimizer");
-  validate(spec.constraints, spec.optimizer, "constraints");
-  if (spec.pareto) validate(*spec.pareto, spec.optimizer, "pareto");
+  validate(StudyGoals{spec.constraints, spec.pareto, spec.sensitivity}, spec.optimizer, coefficients.size());
 }
 
 std::uint64_t max_evaluations(const StudySpec& spec) {
+  if (spec.sensitivity) {
+    return design_size(*spec.sensitivity, resolve_coefficients(spec.coefficients).size());
+  }
   const auto budget = [](const StoppingCriteria& s) { return static_cast<std::uint64_t>(std::max(0, s.max_evaluations)); };
   const std::uint64_t runs = spec.pareto ? weight_count(spec.pareto->objectives.size(), spec.pareto->divisions) : 1;
   return budget(spec.optimizer.stopping) * runs + (spec.optimizer.polish ? budget(spec.optimizer.polish_stopping) : 0);
@@ -200,19 +216,28 @@ StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
   GridObjective training(spec.training, spec.objective, grid);
   std::optional<GridObjective> validation;
   if (spec.validation) validation.emplace(*spec.validation, spec.objective, grid);
-  return run_study(spec.coefficients, spec.optimizer, training, validation ? &*validation : nullptr,
-                   options, spec.constraints, spec.pareto ? &*spec.pareto : nullptr);
+  return run_study(spec.coefficients, spec.optimizer, training, validation ? &*validation : nullptr, options,
+                   StudyGoals{spec.constraints, spec.pareto, spec.sensitivity});
+}
+
+StudyResult run_study(const std::vector<CoefficientSpec>& coefficients, const OptimizerSpec& optimizer,
+                      Objective& training, Objective* validation, const StudyOptions& options,
+                      const std::vector<ConstraintSpec>& constraints, const ParetoSpec* pareto) {
+  StudyGoals goals;
+  goals.constraints = constraints;
+  if (pareto != nullptr) goals.pareto = *pareto;
+  return run_study(coefficients, optimizer, training, validation, options, goals);
 }
 
 StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
                       const OptimizerSpec& optimizer, Objective& training, Objective* validation,
-                      const StudyOptions& options, const std::vector<ConstraintSpec>& constraint_specs,
-                      const ParetoSpec* pareto) {
+                      const StudyOptions& options, const StudyGoals& goals) {
   const auto start_time = std::chrono::steady_clock::now();
   const std::vector<CoefficientSpec> coefficients = resolve_coefficients(coefficient_specs);
   validate(optimizer, static_cast<int>(coefficients.size()), "optimizer");
-  validate(constraint_specs, optimizer, "constraints");
-  if (pareto != nullptr) validate(*pareto, optimizer, "pareto");
+  validate(goals, optimizer, coefficients.size());
+  const std::vector<ConstraintSpec>& constraint_specs = goals.constraints;
+  const ParetoSpec* pareto = goals.pareto ? &*goals.pareto : nullptr;
 
   StudyResult result;
   std::vector<double> lower, upper;
@@ -269,7 +294,12 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
   }
   detail::EvaluationRecorder recorder(result.names, scalarised ? static_cast<Objective&>(*scalarised) : training,
                                       *store, options.observer, cancel, optimizer.failed_objective, constraints);
-  if (pareto != nullptr) {
+  if (goals.sensitivity) {
+    InputBox input_box{lower, upper};
+    result.sensitivity = detail::run_sensitivity(*goals.sensitivity, input_box, recorder, *store);
+    result.result = recorder.cancelled() ? OptimizerResult::ForcedStop : OptimizerResult::Success;
+    result.message = recorder.cancelled() ? "cancelled" : "";
+  } else if (pareto != nullptr) {
     result.pareto = detail::run_pareto_scan(*pareto, optimizer, box, result.start, constraints,
                                             result.paper_training->value.components, *scalarised, recorder, *store);
     result.result = result.pareto->runs.empty() ? OptimizerResult::ForcedStop : result.pareto->runs.back().result;
@@ -293,6 +323,7 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
 
   result.cancelled = recorder.cancelled() || cancel.cancelled();
   result.best = recorder.best();
+  if (result.sensitivity) result.best.reset();  // it does not optimise: the start stands
   if (result.pareto) {  // the front's knee is the scan's answer
     result.best.reset();
     if (result.pareto->knee_index) {

@@ -34,6 +34,7 @@
 #include "floatarm/study/grid_objective.hpp"
 #include "floatarm/study/optimizer_spec.hpp"
 #include "floatarm/study/pareto_scan.hpp"
+#include "floatarm/study/sensitivity_study.hpp"
 
 namespace floatarm::study {
 
@@ -45,6 +46,15 @@ struct StudySpec {
   OptimizerSpec optimizer;
   std::vector<ConstraintSpec> constraints;  // on the training evaluation (constraints.hpp)
   std::optional<ParetoSpec> pareto;         // a multi-objective study (pareto_scan.hpp)
+  std::optional<SensitivitySpec> sensitivity;  // a sensitivity study (sensitivity_study.hpp)
+};
+
+// What a study asks of its evaluations beyond one objective: at most one of
+// `pareto` and `sensitivity`, and constraints (not with `sensitivity`).
+struct StudyGoals {
+  std::vector<ConstraintSpec> constraints;
+  std::optional<ParetoSpec> pareto;
+  std::optional<SensitivitySpec> sensitivity;
 };
 
 // Calls on the thread running run_study.
@@ -103,6 +113,8 @@ struct StudyResult {
   // `fitted` are then the front's knee, and `result` the last run's code (or
   // the first failing one's).
   std::optional<ParetoResult> pareto;
+  // A sensitivity study: its indices. `best` is then none and `fitted` the start.
+  std::optional<SensitivityResult> sensitivity;
 
   // The paper's coefficients (for the fitted names; the rest as in each sweep)
   // and the fitted ones, on the training and validation objectives. Absent when
@@ -137,5 +149,8 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficients,
                       const StudyOptions& options = {},
                       const std::vector<ConstraintSpec>& constraints = {},
                       const ParetoSpec* pareto = nullptr);
+StudyResult run_study(const std::vector<CoefficientSpec>& coefficients, const OptimizerSpec& optimizer,
+                      Objective& training, Objective* validation, const StudyOptions& options,
+                      const StudyGoals& goals);
 
 }  // namespace floatarm::study
