@@ -158,6 +158,44 @@ std::string pareto_text(const study::StudyResult& r) {
   return out.str();
 }
 
+// A sensitivity study's indices: per metric and mass ratio, the coefficients
+// in order of importance (mu* for Morris, the total index for Sobol).
+std::string sensitivity_text(const study::StudyResult& r) {
+  if (!r.sensitivity) return "";
+  const study::SensitivityResult& s = *r.sensitivity;
+  const bool morris = s.method == study::SensitivityMethod::Morris;
+  std::ostringstream out;
+  out << "sensitivity: " << study::to_string(s.method) << ", " << s.design_size << " grid evaluations; "
+      << (morris ? "mu* (sigma)" : "total index [95 % interval], first order") << " per unit of each range:\n";
+  for (const study::MetricSensitivity& m : s.indices) {
+    out << "  " << study::to_string(m.metric);
+    if (m.mass_ratio) out << ", R_M = " << codec::format_number(*m.mass_ratio);
+    out << ':';
+    if (!m.computed) {
+      out << ' ' << m.message << '\n';
+      continue;
+    }
+    std::vector<std::size_t> order(r.names.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto weight = [&](std::size_t i) { return morris ? m.morris.mu_star[i] : m.sobol.total[i].value; };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return weight(a) > weight(b); });
+    char cell[160];
+    for (std::size_t i : order) {
+      if (morris) {
+        std::snprintf(cell, sizeof cell, " %s %.3g (%.3g)", std::string(study::to_string(r.names[i])).c_str(),
+                      m.morris.mu_star[i], m.morris.sigma[i]);
+      } else {
+        const study::SensitivityIndex& t = m.sobol.total[i];
+        std::snprintf(cell, sizeof cell, " %s %.3f [%.3f, %.3f] %.3f", std::string(study::to_string(r.names[i])).c_str(),
+                      t.value, t.low, t.high, m.sobol.first_order[i].value);
+      }
+      out << cell;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
 std::string summary_text(const study::StudyResult& r) {
   std::ostringstream out;
   char line[256];
@@ -169,7 +207,7 @@ std::string summary_text(const study::StudyResult& r) {
     out << r.infeasible_evaluations << " evaluations violated a constraint\n";
   }
   if (!r.message.empty()) out << "message: " << r.message << '\n';
-  out << constraints_text(r) << pareto_text(r);
+  out << constraints_text(r) << pareto_text(r) << sensitivity_text(r);
   out << "coefficient      paper        fitted\n";
   for (std::size_t i = 0; i < r.names.size(); ++i) {
     std::snprintf(line, sizeof line, "  %-10s %12.6g %12.6g\n", std::string(study::to_string(r.names[i])).c_str(),
@@ -183,9 +221,32 @@ std::string summary_text(const study::StudyResult& r) {
   return out.str();
 }
 
+// What the study will cost, before it runs: its evaluations, each a run of
+// the training grid, and the reports' four grids at the end.
+std::string cost_text(const study::StudySpec& spec) {
+  const std::uint64_t evaluations = study::max_evaluations(spec);
+  const std::uint64_t points = study::point_count(spec.training);
+  const std::uint64_t validation = spec.validation ? study::point_count(*spec.validation) : 0;
+  std::ostringstream out;
+  out << "evaluations: at most " << evaluations << " (" << (spec.sensitivity ? "the design's grids" : "maxeval")
+      << "), each a run of the " << points << "-point training grid\n"
+      << "scenarios: at most " << evaluations * points << " for the evaluations, plus " << 2 * (points + validation)
+      << " for the reports (the paper's and the fitted coefficients on training and validation);"
+      << " repeated coefficients come from the cache\n";
+  return out.str();
+}
+
 int run(const ParsedArguments& args) {
   const StudyRunClock clock;
   const codec::StudyDocument document = codec::study_document_from_json(read_json(args.positionals()[0]));
+  if (args.flag("--cost")) {
+    write_text(std::nullopt, cost_text(document.study));
+    return kExitOk;
+  }
+  if (args.value("--report") && document.study.sensitivity) {
+    throw UsageError("--report writes the refit report of an optimised study; a sensitivity study's indices are "
+                     "in the summary and --output-json");
+  }
   const std::vector<study::CoefficientSpec> resolved = study::resolve_coefficients(document.study.coefficients);
   std::vector<study::Coefficient> names;
   for (const study::CoefficientSpec& c : resolved) names.push_back(c.name);
@@ -215,6 +276,7 @@ int run(const ParsedArguments& args) {
     write_study_report(*report, args.positionals()[0], document.study, result, records, cache, document.threads,
                        clock);
   }
+  if (result.sensitivity) return result.cancelled ? kExitFailure : kExitOk;
   return result.best ? kExitOk : kExitFailure;
 }
 
@@ -222,6 +284,7 @@ constexpr OptionSpec kOptions[] = {
     {"--output-json", "FILE", "write the result (fitted vs paper coefficients, objectives) as JSON to FILE"},
     {"--output-csv", "FILE", "write one CSV row per evaluation to FILE"},
     {"--report", "FILE", "write the refit report (markdown, docs/refit-report.md for the default study) to FILE"},
+    {"--cost", "", "print how many evaluations and scenarios the study asks for, and do not run it"},
 };
 
 // The coefficients a study may fit and the algorithms it may run, from the

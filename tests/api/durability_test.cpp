@@ -355,6 +355,7 @@ TEST_P(DurableStudies, KillNineDuringAStudyResumesFromItsEvaluations) {
   }
   EXPECT_EQ(study["result"]["best"]["coefficients"], expected["best"]["coefficients"]);
   EXPECT_EQ(study["result"]["pareto"], expected["pareto"]);
+  EXPECT_EQ(study["result"]["sensitivity"], expected["sensitivity"]);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -368,7 +369,9 @@ INSTANTIATE_TEST_SUITE_P(
                                 R"({"optimizer": {"algorithm": "SBPLX", "maxeval": 6},
                                     "pareto": {"objectives": ["first_error_mean_m", "mean_energy_J"],
                                                "divisions": 2}})",
-                                18, 8}),  // in the second weight's run
+                                18, 8},  // in the second weight's run
+                      StudyKind{"sensitivity",
+                                R"({"sensitivity": {"method": "morris", "trajectories": 6}})", 18, 5}),
     [](const ::testing::TestParamInfo<StudyKind>& info) { return std::string(info.param.name); });
 
 }  // namespace

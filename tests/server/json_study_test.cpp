@@ -184,6 +184,43 @@ TEST(JsonStudy, AParetoScanRoundTripsAndNamesItsField) {
   }
 }
 
+TEST(JsonStudy, ASensitivityStudyRoundTripsNamesItsFieldAndIsBudgeted) {
+  const StudyDocument d = study_document_from_json(parse_json(R"({
+    "training": {}, "coefficients": {"a0": {}, "k0": {}},
+    "sensitivity": {"method": "sobol", "samples": 32, "bootstrap": 50, "seed": 4,
+                    "metrics": ["first_error_max_m"]}})"));
+  ASSERT_TRUE(d.study.sensitivity.has_value());
+  EXPECT_EQ(d.study.sensitivity->method, study::SensitivityMethod::Sobol);
+  EXPECT_EQ(d.study.sensitivity->samples, 32u);
+  EXPECT_EQ(d.study.sensitivity->metrics, std::vector<study::Metric>{study::Metric::FirstErrorMax});
+  EXPECT_EQ(study::max_evaluations(d.study), 32u * 4u);  // N (k + 2)
+  const Json encoded = study_document_to_json(d);
+  EXPECT_EQ(format_json(study_document_to_json(study_document_from_json(encoded))), format_json(encoded));
+
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"method": "fast"}})"), "sensitivity.method");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"samples": 10}})"), "sensitivity.samples");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"method": "sobol", "levels": 4}})"), "sensitivity.levels");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"levels": 5}})"), "sensitivity.levels");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"trajectories": -1}})"), "sensitivity.trajectories");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"metrics": ["x"]}})"), "sensitivity.metrics[0]");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"metrics": []}})"), "sensitivity.metrics");
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {"method": "sobol", "samples": 5000}})"),
+            "sensitivity.samples");  // 5000 × 11 grids
+  EXPECT_EQ(error_field(R"({"training": {}, "sensitivity": {},
+                            "pareto": {"objectives": ["mean_servos", "mean_energy_J"]}})"),
+            "sensitivity");
+  // The server's budget counts the design's grids, naming the field that sizes it.
+  const std::uint64_t points = study::point_count(d.study.training);
+  EXPECT_NO_THROW(check_evaluation_budget(d.study, 128 * points));
+  try {
+    check_evaluation_budget(d.study, 128 * points - 1);
+    ADD_FAILURE() << "128 grids are over the limit";
+  } catch (const core::SpecError& e) {
+    EXPECT_EQ(e.field(), "sensitivity.samples");
+    EXPECT_EQ(e.kind(), core::SpecError::Kind::OverLimit);
+  }
+}
+
 std::string error_message(const std::string& text) {
   try {
     study_document_from_json(parse_json(text));

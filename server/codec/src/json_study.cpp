@@ -110,6 +110,9 @@ bool read_study_members(ObjectReader& reader, study::StudySpec& spec) {
   if (const Json* o = reader.get("optimizer")) spec.optimizer = optimizer_from_json(*o, reader.path_of("optimizer"));
   if (const Json* k = reader.get("constraints")) spec.constraints = constraints_from_json(*k, reader.path_of("constraints"));
   if (const Json* p = reader.get("pareto"); p && !p->is_null()) spec.pareto = pareto_from_json(*p, reader.path_of("pareto"));
+  if (const Json* s = reader.get("sensitivity"); s && !s->is_null()) {
+    spec.sensitivity = sensitivity_from_json(*s, reader.path_of("sensitivity"));
+  }
   return c != nullptr && c->is_object();
 }
 
@@ -291,6 +294,7 @@ Json study_to_json(const study::StudySpec& spec) {
   out["optimizer"] = optimizer_to_json(spec.optimizer);
   out["constraints"] = constraints_to_json(spec.constraints);
   out["pareto"] = spec.pareto ? pareto_to_json(*spec.pareto) : Json(nullptr);
+  out["sensitivity"] = spec.sensitivity ? sensitivity_to_json(*spec.sensitivity) : Json(nullptr);
   return out;
 }
 
@@ -324,6 +328,13 @@ void check_evaluation_budget(const study::StudySpec& spec, std::uint64_t max_poi
                               std::to_string(max_points / points) + " evaluations",
                           core::SpecError::Kind::OverLimit);
   };
+  if (spec.sensitivity) {  // the design's grids
+    const std::uint64_t design = study::max_evaluations(spec);
+    over(design, spec.sensitivity->method == study::SensitivityMethod::Morris ? "sensitivity.trajectories"
+                                                                               : "sensitivity.samples",
+         "the design's " + std::to_string(design));
+    return;
+  }
   over(main, "optimizer.maxeval",
        runs > 1 ? std::to_string(o.stopping.max_evaluations) + " × " + std::to_string(runs) + " weights = " +
                       std::to_string(main)
@@ -443,6 +454,7 @@ Json study_result_to_json(const study::StudyResult& r) {
   }
   out["constraints"] = std::move(constraints);
   out["pareto"] = r.pareto ? pareto_result_to_json(*r.pareto, r.names) : Json(nullptr);
+  out["sensitivity"] = r.sensitivity ? sensitivity_result_to_json(*r.sensitivity, r.names) : Json(nullptr);
   out["replayed"] = r.replayed;
   out["discarded"] = r.discarded;
   out["wall_time_s"] = r.wall_time_s;

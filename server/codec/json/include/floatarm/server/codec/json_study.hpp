@@ -9,7 +9,8 @@
 //                  "local_algorithm", "local_stopping", "polish", "polish_stopping",
 //                  "seed", "population", "failed_objective"},
 //    "constraints": [{"metric", "at_most" | "at_least", "reference"}, ...],
-//    "pareto": {"objectives", "method", "divisions", "augmentation", "reference"}}
+//    "pareto": {"objectives", "method", "divisions", "augmentation", "reference"},
+//    "sensitivity": {"method", "trajectories", "levels", "samples", "bootstrap", "seed", "metrics"}}
 // Absent members take the structs' defaults. Unknown fields are rejected and
 // every error names its full path (`optimizer.algorithm`, `training.axes`).
 #include <cstdint>
@@ -57,6 +58,9 @@ study::Metric read_metric(const Json& value, const std::string& path);
 study::ParetoSpec pareto_from_json(const Json& pareto, const std::string& path = "pareto");
 Json pareto_to_json(const study::ParetoSpec& pareto);
 Json pareto_result_to_json(const study::ParetoResult& result, const std::vector<study::Coefficient>& names);
+study::SensitivitySpec sensitivity_from_json(const Json& sensitivity, const std::string& path = "sensitivity");
+Json sensitivity_to_json(const study::SensitivitySpec& sensitivity);
+Json sensitivity_result_to_json(const study::SensitivityResult& result, const std::vector<study::Coefficient>& names);
 
 // The objective's components (a stored evaluation's components_json and the
 // API's "components"); read back with NaN for null.
