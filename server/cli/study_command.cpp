@@ -196,6 +196,21 @@ std::string sensitivity_text(const study::StudyResult& r) {
   return out.str();
 }
 
+// The changes from the paper's to the fitted coefficients, each with its
+// 95 % paired bootstrap interval and what it allows one to say.
+std::string changes_text(const char* grid, const std::vector<study::ChangeEstimate>& changes) {
+  std::ostringstream out;
+  for (const study::ChangeEstimate& c : changes) {
+    char line[256];
+    const std::string where = c.mass_ratio ? "R_M = " + codec::format_number(*c.mass_ratio) : std::string("all");
+    std::snprintf(line, sizeof line, "  %-10s %-10s %8.2f -> %8.2f cm: %+7.2f cm [%+.2f, %+.2f] %s (%llu scenarios)\n",
+                  grid, where.c_str(), 100 * c.paper, 100 * c.fitted, 100 * c.difference, 100 * c.low, 100 * c.high,
+                  study::to_string(c.verdict), static_cast<unsigned long long>(c.scenarios));
+    out << line;
+  }
+  return out.str();
+}
+
 std::string summary_text(const study::StudyResult& r) {
   std::ostringstream out;
   char line[256];
@@ -218,6 +233,21 @@ std::string summary_text(const study::StudyResult& r) {
       << report_line("training, paper", r.paper_training) << report_line("training, fitted", r.fitted_training)
       << report_line("validation, paper", r.paper_validation)
       << report_line("validation, fitted", r.fitted_validation);
+  if (!r.training_changes.empty() || !r.validation_changes.empty()) {
+    out << "change of the error, fitted - paper, with its 95 % paired bootstrap interval:\n"
+        << changes_text("training", r.training_changes) << changes_text("validation", r.validation_changes);
+  }
+  if (!r.cross_validation.empty()) {
+    out << "leave one mass ratio out: the evaluation chosen without it, its mean first-movement error there:\n";
+    for (const study::HeldOutMassRatio& f : r.cross_validation) {
+      char line[256];
+      std::snprintf(line, sizeof line, "  R_M = %-6s evaluation %-5s %7.2f cm (paper %.2f cm, the best %.2f cm)\n",
+                    codec::format_number(f.mass_ratio).c_str(),
+                    f.chosen_index ? std::to_string(*f.chosen_index).c_str() : "none", 100 * f.chosen_error_m,
+                    100 * f.paper_error_m, 100 * f.best_error_m);
+      out << line;
+    }
+  }
   return out.str();
 }
 

@@ -61,6 +61,7 @@ ObjectiveValue value_of_points(const ObjectiveSpec& spec, const SweepGrid& grid,
   for (const PointResult* point : points) {
     const PointResult& p = *point;
     ++c.points;
+    out.point_mass_ratios.push_back(p.point.mass_ratio);
     if (p.failed) {
       ++c.failed_points;
       first_errors.push_back(spec.failed_point_error_m);
@@ -90,6 +91,7 @@ ObjectiveValue value_of_points(const ObjectiveSpec& spec, const SweepGrid& grid,
   }
   const std::vector<double>& errors = spec.error == ErrorMeasure::FirstMovement ? first_errors : final_errors;
   c.error_m = statistic(errors, spec.statistic);
+  out.point_errors = errors;
   c.first_error_mean_m = statistic(first_errors, Statistic::Mean);
   c.first_error_p90_m = statistic(first_errors, Statistic::P90);
   c.first_error_max_m = statistic(first_errors, Statistic::Max);
@@ -117,6 +119,8 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& 
                                     const std::vector<PointResult>& points) {
   std::vector<const PointResult*> all;
   for (const PointResult& p : points) all.push_back(&p);
+  std::sort(all.begin(), all.end(),
+            [](const PointResult* a, const PointResult* b) { return a->point.index < b->point.index; });
   ObjectiveValue out = value_of_points(spec, grid, all);
   // The same metrics per mass ratio, when the grid has several (ascending).
   std::vector<double> mass_ratios;

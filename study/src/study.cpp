@@ -189,7 +189,8 @@ void validate(const StudySpec& spec) {
   check_fitted_axes(spec.training, coefficients, "training");
   if (spec.validation) check_fitted_axes(*spec.validation, coefficients, "validation");
   validate(spec.optimizer, static_cast<int>(coefficients.size()), "optimizer");
-  validate(StudyGoals{spec.constraints, spec.pareto, spec.sensitivity}, spec.optimizer, coefficients.size());
+  validate(StudyGoals{spec.constraints, spec.pareto, spec.sensitivity, spec.objective.statistic}, spec.optimizer,
+           coefficients.size());
 }
 
 std::uint64_t max_evaluations(const StudySpec& spec) {
@@ -217,7 +218,7 @@ StudyResult run_study(const StudySpec& spec, const StudyOptions& options) {
   std::optional<GridObjective> validation;
   if (spec.validation) validation.emplace(*spec.validation, spec.objective, grid);
   return run_study(spec.coefficients, spec.optimizer, training, validation ? &*validation : nullptr, options,
-                   StudyGoals{spec.constraints, spec.pareto, spec.sensitivity});
+                   StudyGoals{spec.constraints, spec.pareto, spec.sensitivity, spec.objective.statistic});
 }
 
 StudyResult run_study(const std::vector<CoefficientSpec>& coefficients, const OptimizerSpec& optimizer,
@@ -353,6 +354,20 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
       result.paper_validation = report(*validation, paper, cancel, constraints, penalty);
       result.fitted_validation = report(*validation, fitted, cancel, constraints, penalty);
     }
+    const auto changes = [&](const std::optional<ObjectiveReport>& a, const std::optional<ObjectiveReport>& b) {
+      if (!a || !b || a->failed || b->failed || a->value.point_errors.empty() ||
+          a->value.point_errors.size() != b->value.point_errors.size()) {
+        return std::vector<ChangeEstimate>{};
+      }
+      return estimate_changes(a->value.point_errors, b->value.point_errors, a->value.point_mass_ratios,
+                              goals.change_statistic, optimizer.seed);
+    };
+    result.training_changes = changes(result.paper_training, result.fitted_training);
+    if (result.best && result.paper_training && !result.paper_training->failed && !result.sensitivity) {
+      result.cross_validation =
+          leave_one_mass_ratio_out(store->load(), result.paper_training->value.components, *result.best);
+    }
+    result.validation_changes = changes(result.paper_validation, result.fitted_validation);
     if (cancel.cancelled()) {  // cancelled during the reports: they are incomplete
       result.cancelled = true;
       result.paper_training.reset();

@@ -129,7 +129,7 @@ class Patchy final : public Objective {
  public:
   ObjectiveValue evaluate(const CoefficientValues& c, const CancellationToken& cancel) override {
     if (c[0].value > 60.0) throw std::runtime_error("no scenario ran");
-    if (c[0].value < 30.0) return {std::nan(""), {}};
+    if (c[0].value < 30.0) return {std::nan(""), {}, {}, {}};
     return inner_.evaluate(c, cancel);
   }
 
@@ -277,7 +277,7 @@ TEST(Study, BadSpecsAreRejectedWithTheFieldPath) {
 class Cliff final : public Objective {
  public:
   ObjectiveValue evaluate(const CoefficientValues& c, const CancellationToken&) override {
-    return {c[0].value > 50.0 ? 1e3 : 1e-20 * c[1].value, {}};
+    return {c[0].value > 50.0 ? 1e3 : 1e-20 * c[1].value, {}, {}, {}};
   }
 };
 
@@ -382,6 +382,18 @@ TEST(GridStudy, TheFitIsNoWorseThanThePapersCoefficientsOnTheTrainingGrid) {
   EXPECT_EQ(r.paper_validation->value.components.points, 1u);
   // The reports were served by the cache: the paper's start and the best were computed already.
   EXPECT_GE(cache.hits(), 4u);
+  // The changes: the reports' own error statistics, paired scenario by scenario.
+  ASSERT_EQ(r.training_changes.size(), 1u);  // one mass ratio: no groups
+  const ChangeEstimate& change = r.training_changes[0];
+  EXPECT_EQ(change.scenarios, 2u);
+  EXPECT_EQ(change.paper, r.paper_training->value.components.error_m);
+  EXPECT_EQ(change.fitted, r.fitted_training->value.components.error_m);
+  EXPECT_EQ(change.difference, change.fitted - change.paper);
+  EXPECT_LE(change.low, change.difference);
+  EXPECT_GE(change.high, change.difference);
+  ASSERT_EQ(r.validation_changes.size(), 1u);
+  EXPECT_EQ(r.validation_changes[0].scenarios, 1u);
+  EXPECT_EQ(r.paper_training->value.point_errors.size(), 2u);
 }
 
 TEST(GridStudy, CancellingInsideAnEvaluationRecordsNothingOfIt) {

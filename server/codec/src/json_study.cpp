@@ -418,7 +418,7 @@ Json evaluation_to_json(const study::EvaluationRecord& record, const std::vector
     coefficients[std::string(study::to_string(names[i]))] = record.coefficients[i];
   }
   out["coefficients"] = std::move(coefficients);
-  out["objective"] = objective_value_to_json({record.objective, record.components});
+  out["objective"] = objective_value_to_json({record.objective, record.components, {}, {}});
   out["wall_time_s"] = record.wall_time_s;
   out["failed"] = record.failed;
   out["message"] = record.message;
@@ -455,6 +455,31 @@ Json study_result_to_json(const study::StudyResult& r) {
   out["constraints"] = std::move(constraints);
   out["pareto"] = r.pareto ? pareto_result_to_json(*r.pareto, r.names) : Json(nullptr);
   out["sensitivity"] = r.sensitivity ? sensitivity_result_to_json(*r.sensitivity, r.names) : Json(nullptr);
+  const auto changes_json = [](const std::vector<study::ChangeEstimate>& changes) {
+    Json list = Json::array();
+    for (const study::ChangeEstimate& c : changes) {
+      list.push_back({{"mass_ratio", c.mass_ratio ? Json(*c.mass_ratio) : Json(nullptr)},
+                      {"scenarios", c.scenarios},
+                      {"paper_m", number_or_null(c.paper)},
+                      {"fitted_m", number_or_null(c.fitted)},
+                      {"difference_m", number_or_null(c.difference)},
+                      {"low_m", number_or_null(c.low)},
+                      {"high_m", number_or_null(c.high)},
+                      {"verdict", study::to_string(c.verdict)}});
+    }
+    return list;
+  };
+  out["changes"] = {{"training", changes_json(r.training_changes)}, {"validation", changes_json(r.validation_changes)}};
+  Json folds = Json::array();
+  for (const study::HeldOutMassRatio& f : r.cross_validation) {
+    folds.push_back({{"mass_ratio", f.mass_ratio},
+                     {"points", f.points},
+                     {"chosen_index", f.chosen_index ? Json(*f.chosen_index) : Json(nullptr)},
+                     {"chosen_error_m", number_or_null(f.chosen_error_m)},
+                     {"paper_error_m", number_or_null(f.paper_error_m)},
+                     {"best_error_m", number_or_null(f.best_error_m)}});
+  }
+  out["cross_validation"] = std::move(folds);
   out["replayed"] = r.replayed;
   out["discarded"] = r.discarded;
   out["wall_time_s"] = r.wall_time_s;

@@ -54,6 +54,10 @@ struct ObjectiveComponents {
 struct ObjectiveValue {
   double value = 0.0;
   ObjectiveComponents components;
+  // Each point's e_i (m) and R_M, in point-index order (the grid objective's;
+  // not stored with an evaluation): what a change's interval resamples.
+  std::vector<double> point_errors;
+  std::vector<double> point_mass_ratios;
 };
 
 class Objective {

@@ -29,7 +29,9 @@
 #include <string>
 #include <vector>
 
+#include "floatarm/study/change_estimate.hpp"
 #include "floatarm/study/constraints.hpp"
+#include "floatarm/study/cross_validation.hpp"
 #include "floatarm/study/evaluation_store.hpp"
 #include "floatarm/study/grid_objective.hpp"
 #include "floatarm/study/optimizer_spec.hpp"
@@ -55,6 +57,7 @@ struct StudyGoals {
   std::vector<ConstraintSpec> constraints;
   std::optional<ParetoSpec> pareto;
   std::optional<SensitivitySpec> sensitivity;
+  Statistic change_statistic = Statistic::Mean;  // of the errors, for the changes' intervals
 };
 
 // Calls on the thread running run_study.
@@ -123,6 +126,17 @@ struct StudyResult {
   std::optional<ObjectiveReport> fitted_training;
   std::optional<ObjectiveReport> paper_validation;
   std::optional<ObjectiveReport> fitted_validation;
+
+  // The change of the objective's error statistic from the paper's to the
+  // fitted coefficients, with its paired bootstrap interval over the
+  // scenarios: the whole grid, then each mass ratio (change_estimate.hpp).
+  // Empty when a report is missing or failed.
+  std::vector<ChangeEstimate> training_changes;
+  std::vector<ChangeEstimate> validation_changes;
+
+  // Leave-one-mass-ratio-out over the study's evaluations (cross_validation.hpp);
+  // empty for one mass ratio, a sensitivity study, or no best.
+  std::vector<HeldOutMassRatio> cross_validation;
 };
 
 // The coefficient specs with their defaults filled in, validated against `sweeps`
