@@ -14,6 +14,7 @@
 #include "floatarm/server/codec/csv.hpp"
 #include "floatarm/server/codec/json_study.hpp"
 #include "floatarm/server/codec/json_text.hpp"
+#include "floatarm/study/algorithm_comparison.hpp"
 #include "floatarm/study/evaluation_store.hpp"
 #include "floatarm/study/metrics.hpp"
 #include "floatarm/study/study.hpp"
@@ -266,11 +267,73 @@ std::string cost_text(const study::StudySpec& spec) {
   return out.str();
 }
 
+// "BOBYQA,COBYLA,ISRES": the algorithms to compare, by the table's names.
+std::vector<study::Algorithm> algorithms_named(const std::string& list) {
+  std::vector<study::Algorithm> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto algorithm = study::algorithm_from_name(name);
+    if (!algorithm) throw UsageError("--compare: no algorithm named '" + name + "' (floatarm study --help lists them)");
+    out.push_back(*algorithm);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+// The comparison (issue 14 §1): one line per algorithm.
+std::string comparison_text(const std::vector<study::AlgorithmComparison>& rows) {
+  std::ostringstream out;
+  out << "algorithm    result             best J     validation J  evaluations (failed, infeasible)  wall\n";
+  for (const study::AlgorithmComparison& r : rows) {
+    char line[256];
+    std::snprintf(line, sizeof line, "  %-10s %-17s %10.6g %12.6g   %5llu (%llu, %llu) %21.1f s\n",
+                  std::string(study::to_string(r.algorithm)).c_str(), std::string(study::to_string(r.result)).c_str(),
+                  r.best_objective.value_or(NAN), r.validation_objective.value_or(NAN),
+                  static_cast<unsigned long long>(r.evaluations), static_cast<unsigned long long>(r.failed_evaluations),
+                  static_cast<unsigned long long>(r.infeasible_evaluations), r.wall_time_s);
+    out << line;
+  }
+  return out.str();
+}
+
+Json comparison_json(const std::vector<study::AlgorithmComparison>& rows) {
+  Json out = Json::array();
+  for (const study::AlgorithmComparison& r : rows) {
+    out.push_back({{"algorithm", std::string(study::to_string(r.algorithm))},
+                   {"result", std::string(study::to_string(r.result))},
+                   {"message", r.message},
+                   {"best_objective", r.best_objective ? Json(*r.best_objective) : Json(nullptr)},
+                   {"validation_objective", r.validation_objective ? Json(*r.validation_objective) : Json(nullptr)},
+                   {"evaluations", r.evaluations},
+                   {"failed_evaluations", r.failed_evaluations},
+                   {"infeasible_evaluations", r.infeasible_evaluations},
+                   {"wall_time_s", r.wall_time_s},
+                   {"fitted", r.fitted}});
+  }
+  return out;
+}
+
 int run(const ParsedArguments& args) {
   const StudyRunClock clock;
   const codec::StudyDocument document = codec::study_document_from_json(read_json(args.positionals()[0]));
   if (args.flag("--cost")) {
     write_text(std::nullopt, cost_text(document.study));
+    return kExitOk;
+  }
+  if (const auto list = args.value("--compare")) {
+    if (args.value("--report") || args.value("--output-csv")) {
+      throw UsageError("--compare writes its table (and --output-json); not --report or --output-csv");
+    }
+    const std::vector<study::Algorithm> algorithms = algorithms_named(*list);
+    std::fprintf(stderr, "comparing %zu algorithms on the same study, one after another\n", algorithms.size());
+    study::StudyOptions options;
+    options.threads = document.threads;
+    const std::vector<study::AlgorithmComparison> rows = study::compare_algorithms(document.study, algorithms, options);
+    if (const auto json_file = args.value("--output-json")) write_text(json_file, codec::format_json(comparison_json(rows)));
+    write_text(std::nullopt, comparison_text(rows));
     return kExitOk;
   }
   if (args.value("--report") && document.study.sensitivity) {
@@ -315,6 +378,7 @@ constexpr OptionSpec kOptions[] = {
     {"--output-csv", "FILE", "write one CSV row per evaluation to FILE"},
     {"--report", "FILE", "write the refit report (markdown, docs/refit-report.md for the default study) to FILE"},
     {"--cost", "", "print how many evaluations and scenarios the study asks for, and do not run it"},
+    {"--compare", "LIST", "run the study once per algorithm of LIST (BOBYQA,COBYLA,...) and compare them"},
 };
 
 // The coefficients a study may fit and the algorithms it may run, from the
@@ -369,7 +433,7 @@ const Command& study_command() {
   static const Command command{
       "study",
       "fit the heuristic's coefficients with NLopt over a training sweep and validate them",
-      "study [--output-json FILE] [--output-csv FILE] [--report FILE] <study.json>",
+      "study [--output-json FILE] [--output-csv FILE] [--report FILE] [--cost] [--compare LIST] <study.json>",
       description(),
       kOptions,
       1,

@@ -44,8 +44,19 @@ struct Callbacks {
   std::vector<double> last_g;
   bool has_last = false;
   std::exception_ptr error;  // a failure of the problem itself: ends the run
+  // maxeval, kept here too: NLopt's AUGLAG lets its subsidiary search ask
+  // past it, and a server's budget counts on it.
+  long budget = 0;  // 0: none
+  long evaluations = 0;
+  bool over_budget = false;
 
   double evaluate(const double* x, unsigned n) {
+    if (budget > 0 && evaluations >= budget) {
+      over_budget = true;
+      opt->force_stop();
+      return HUGE_VAL;
+    }
+    ++evaluations;
     last_x.assign(x, x + n);
     const double f = problem->evaluate(last_x, last_g);
     has_last = true;
@@ -99,7 +110,8 @@ class NloptOptimizer final : public Optimizer {
       set_stopping(local, spec_.local_stopping);
       opt.set_local_optimizer(local);
     }
-    Callbacks cb{&problem, &opt, {}, std::vector<double>(constraints, 0.0), false, nullptr};
+    Callbacks cb{&problem, &opt, {}, std::vector<double>(constraints, 0.0), false, nullptr,
+                 stopping_.max_evaluations, 0, false};
     opt.set_min_objective(objective_callback, &cb);
     if (constraints > 0) {
       opt.add_inequality_mconstraint(constraints_callback, &cb, tolerances);
@@ -119,6 +131,7 @@ class NloptOptimizer final : public Optimizer {
     }
     if (cb.error) std::rethrow_exception(cb.error);
     out.result = optimizer_result_from_nlopt(opt.last_optimize_result());
+    if (cb.over_budget && !problem.stop_requested()) out.result = OptimizerResult::MaxevalReached;
     return out;
   }
 

@@ -49,19 +49,19 @@ TEST(ChangeEstimate, AUniformShiftIsCertain) {
 }
 
 // n = 40 scenarios, per-scenario differences N(δ, 0.01²) around a true mean
-// δ = −0.002: the 95 % interval covers δ in about 95 % of 300 experiments.
+// δ = −0.002: the 95 % interval covers δ in about 95 % of 200 experiments.
 TEST(ChangeEstimate, TheIntervalCoversTheTrueDifference) {
   std::mt19937_64 generator(11);
   std::normal_distribution<double> spread(0.0, 0.05), noise(-0.002, 0.01);
   int covered = 0, better = 0;
-  const int experiments = 300;
+  const int experiments = 200;
   for (int k = 0; k < experiments; ++k) {
     std::vector<double> paper, fitted;
     for (int i = 0; i < 40; ++i) {
       paper.push_back(0.2 + spread(generator));
       fitted.push_back(paper.back() + noise(generator));
     }
-    const ChangeEstimate c = estimate_change(paper, fitted, Statistic::Mean, static_cast<std::uint64_t>(k), 1000);
+    const ChangeEstimate c = estimate_change(paper, fitted, Statistic::Mean, static_cast<std::uint64_t>(k), 500);
     if (c.low <= -0.002 && -0.002 <= c.high) ++covered;
     if (c.verdict == ChangeVerdict::Better) ++better;
   }

@@ -176,6 +176,20 @@ TEST(NloptOptimizer, AStopRequestEndsTheRunAsForcedStop) {
   }
 }
 
+// maxeval holds for every algorithm, AUGLAG's subsidiary searches included.
+TEST(NloptOptimizer, NoAlgorithmAsksPastMaxeval) {
+  for (const AlgorithmInfo& row : kAlgorithmTable) {
+    SCOPED_TRACE(std::string(row.name));
+    for (int budget : {5, 7, 40}) {
+      FunctionProblem problem(rosenbrock);
+      const auto optimizer = make_nlopt_optimizer(row.algorithm, {budget, 0.0, 0.0, 0.0}, spec_for(Algorithm::Bobyqa));
+      const OptimizerRun run = optimizer->minimize({{-2.0, -2.0}, {2.0, 2.0}}, {-1.2, 1.0}, {}, problem);
+      EXPECT_LE(problem.asked.size(), static_cast<std::size_t>(budget)) << budget;
+      EXPECT_EQ(run.result, OptimizerResult::MaxevalReached) << budget << " " << run.message;
+    }
+  }
+}
+
 TEST(NloptOptimizer, AFailingProblemIsRethrown) {
   FunctionProblem problem(rosenbrock);
   problem.throw_at = 5;
