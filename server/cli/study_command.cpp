@@ -29,12 +29,14 @@ using codec::Json;
 
 class Progress final : public study::StudyObserver {
  public:
-  Progress(std::vector<study::Coefficient> names, long maxeval)
-      : names_(std::move(names)), maxeval_(maxeval), bar_("study"), terminal_(isatty(STDERR_FILENO) == 1) {}
+  // `bests`: print each new best evaluation too.
+  Progress(std::vector<study::Coefficient> names, long maxeval, bool bests = true)
+      : names_(std::move(names)), maxeval_(maxeval), bests_(bests), bar_("study"),
+        terminal_(isatty(STDERR_FILENO) == 1) {}
 
   void on_evaluation(const study::EvaluationRecord& record, const study::EvaluationRecord* best) override {
     ++done_;
-    if (best != nullptr && best->index == record.index) {
+    if (bests_ && best != nullptr && best->index == record.index) {
       std::string line = terminal_ ? "\r\033[K" : "";
       char text[64];
       std::snprintf(text, sizeof text, "evaluation %llu: best so far J = %.6g (",
@@ -51,10 +53,16 @@ class Progress final : public study::StudyObserver {
   }
 
   void finish() { bar_.finish(); }
+  // A line above the bar (the bar redraws on the next update).
+  void say(const std::string& text) {
+    std::fputs(((terminal_ ? "\r\033[K" : "") + text).c_str(), stderr);
+    bar_.update(done_, std::max(done_, maxeval_));
+  }
 
  private:
   std::vector<study::Coefficient> names_;
   long maxeval_;
+  bool bests_;
   long done_ = 0;
   ProgressBar bar_;
   bool terminal_;
@@ -329,9 +337,21 @@ int run(const ParsedArguments& args) {
     }
     const std::vector<study::Algorithm> algorithms = algorithms_named(*list);
     std::fprintf(stderr, "comparing %zu algorithms on the same study, one after another\n", algorithms.size());
+    std::vector<study::Coefficient> names;
+    for (const study::CoefficientSpec& c : study::resolve_coefficients(document.study.coefficients)) names.push_back(c.name);
+    Progress progress(names, static_cast<long>(study::max_evaluations(document.study) * algorithms.size()), false);
     study::StudyOptions options;
     options.threads = document.threads;
-    const std::vector<study::AlgorithmComparison> rows = study::compare_algorithms(document.study, algorithms, options);
+    options.observer = &progress;
+    const std::vector<study::AlgorithmComparison> rows = study::compare_algorithms(
+        document.study, algorithms, options, [&](const study::AlgorithmComparison& row) {
+          char line[160];
+          std::snprintf(line, sizeof line, "%s: best J = %.6g after %llu evaluations in %.1f s\n",
+                        std::string(study::to_string(row.algorithm)).c_str(), row.best_objective.value_or(NAN),
+                        static_cast<unsigned long long>(row.evaluations), row.wall_time_s);
+          progress.say(line);
+        });
+    progress.finish();
     if (const auto json_file = args.value("--output-json")) write_text(json_file, codec::format_json(comparison_json(rows)));
     write_text(std::nullopt, comparison_text(rows));
     return kExitOk;

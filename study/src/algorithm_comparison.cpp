@@ -5,7 +5,8 @@
 namespace floatarm::study {
 
 std::vector<AlgorithmComparison> compare_algorithms(const StudySpec& spec, const std::vector<Algorithm>& algorithms,
-                                                    const StudyOptions& options) {
+                                                    const StudyOptions& options,
+                                                    const std::function<void(const AlgorithmComparison&)>& on_row) {
   if (spec.pareto || spec.sensitivity) {
     throw core::SpecError(spec.pareto ? "pareto" : "sensitivity",
                           "algorithms are compared on a single-objective study");
@@ -37,6 +38,7 @@ std::vector<AlgorithmComparison> compare_algorithms(const StudySpec& spec, const
     row.infeasible_evaluations = r.infeasible_evaluations;
     row.wall_time_s = r.wall_time_s;
     row.fitted = r.fitted;
+    if (on_row) on_row(row);
     rows.push_back(std::move(row));
     if (r.cancelled) break;
   }

@@ -6,6 +6,7 @@
 // evaluations and wall time, and the fitted coefficients on validation.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,7 +32,9 @@ struct AlgorithmComparison {
 // sensitivity study: `pareto`; constraints with an algorithm that takes none:
 // `optimizer.algorithm`). `options.cache` and `options.store` are ignored:
 // each run has its own.
+// `on_row`, when set, is called with each row as its run ends (progress).
 std::vector<AlgorithmComparison> compare_algorithms(const StudySpec& spec, const std::vector<Algorithm>& algorithms,
-                                                    const StudyOptions& options = {});
+                                                    const StudyOptions& options = {},
+                                                    const std::function<void(const AlgorithmComparison&)>& on_row = {});
 
 }  // namespace floatarm::study
