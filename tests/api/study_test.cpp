@@ -337,6 +337,30 @@ TEST_F(Studies, AParetoScanServesItsFront) {
   EXPECT_GE(pareto["hypervolume"].get<double>(), pareto["paper_hypervolume"].get<double>() - 1e-12);
 }
 
+// The cost before submitting (issue 14 §5): checked as a submission is,
+// nothing stored.
+TEST_F(Studies, TheCostOfAStudyIsShownBeforeItIsSubmitted) {
+  start_server();
+  Api http = api();
+  Json doc = tiny_study();
+  doc["sensitivity"] = {{"method", "sobol"}, {"samples", 8}};
+  const Reply reply = http.post("/api/v1/studies/cost", doc);
+  ASSERT_EQ(reply.status, 200) << reply.describe();
+  const Json cost = reply.json();
+  EXPECT_EQ(cost["evaluations"], 8 * (2 + 2));  // N (k + 2), a0 and a1
+  EXPECT_EQ(cost["training_points"], 4);
+  EXPECT_EQ(cost["validation_points"], 1);
+  EXPECT_EQ(cost["scenarios"], 8 * 4 * 4);
+  EXPECT_EQ(cost["report_scenarios"], 2 * (4 + 1));
+  EXPECT_TRUE(cost["max_sweep_points"].is_number());
+  EXPECT_EQ(http.get("/api/v1/studies").json()["total"], 0) << "nothing was submitted";
+  // The errors of a submission.
+  doc["sensitivity"]["samples"] = 100000;
+  EXPECT_TRUE(is_error(http.post("/api/v1/studies/cost", doc), 413, "sensitivity.samples"));
+  doc["sensitivity"] = {{"levels", 3}};
+  EXPECT_TRUE(is_error(http.post("/api/v1/studies/cost", doc), 422, "sensitivity.levels"));
+}
+
 TEST_F(Studies, AConstraintTheAlgorithmCannotTakeIs422NamingTheField) {
   start_server();
   Api http = api();

@@ -65,6 +65,7 @@ const std::vector<Route>& routes() {
       {"/api/v1/sweeps/{id}/results", "get", {"200", "400", "404", "422", "500"}},
       {"/api/v1/sweeps/{id}/cancel", "post", {"200", "400", "401", "404", "409", "413", "500"}},
       {"/api/v1/studies", "post", {"202", "400", "401", "413", "422", "429", "500"}},
+      {"/api/v1/studies/cost", "post", {"200", "400", "401", "413", "422", "500"}},
       {"/api/v1/studies", "get", {"200", "400", "422", "500"}},
       {"/api/v1/studies/{id}", "get", {"200", "404", "500"}},
       {"/api/v1/studies/{id}/evaluations", "get", {"200", "400", "404", "422", "500"}},

@@ -212,6 +212,16 @@ std::string submitted_document(const Submitted& submitted) {
   return out.dump();
 }
 
+std::string study_cost_document(const StudyCost& cost) {
+  return Json({{"evaluations", cost.evaluations},
+               {"training_points", cost.training_points},
+               {"validation_points", cost.validation_points},
+               {"scenarios", cost.evaluations * cost.training_points},
+               {"report_scenarios", 2 * (cost.training_points + cost.validation_points)},
+               {"max_sweep_points", cost.max_sweep_points}})
+      .dump();
+}
+
 std::string health_document(const Health& health) {
   return Json({{"status", "ok"},
                {"version", health.version},

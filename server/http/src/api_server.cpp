@@ -263,6 +263,9 @@ void ApiServer::Impl::add_sweep_routes() {
 
 void ApiServer::Impl::add_study_routes() {
   router.Post("/api/v1/studies", submission([this](const std::string& body, const auto& key) { return service.submit_study(body, key); }));
+  router.Post("/api/v1/studies/cost", guarded({}, [this](const httplib::Request& request, httplib::Response& response) {
+                reply(response, 200, codec::study_cost_document(service.study_cost(request.body)));
+              }));
   router.Get("/api/v1/studies", guarded({"state", "limit", "offset"}, [this](const httplib::Request& request, httplib::Response& response) {
                const store::Page page = query_page(request);
                reply(response, 200, codec::studies_document(service.studies(query_state(request), page), page));

@@ -142,6 +142,23 @@ codec::Submitted Service::submit_sweep(std::string_view body, Key idempotency_ke
 codec::Submitted Service::submit_study(std::string_view body, Key idempotency_key) {
   const auto key = request_key(idempotency_key, "studies", body, limits_.idempotency_key_ttl_ms);
   if (auto earlier = earlier_submission(store_, key)) return *earlier;
+  const study::StudySpec spec = checked_study(body);
+  const std::uint64_t maxeval = study::max_evaluations(spec);
+  return admitted(store_.admit_study(codec::encode_study(spec), maxeval, limits_.queue_limit, key),
+                  key, "studies", 1);
+}
+
+codec::StudyCost Service::study_cost(std::string_view body) const {
+  const study::StudySpec spec = checked_study(body);
+  codec::StudyCost cost;
+  cost.evaluations = study::max_evaluations(spec);
+  cost.training_points = study::point_count(spec.training);
+  cost.validation_points = spec.validation ? study::point_count(*spec.validation) : 0;
+  cost.max_sweep_points = limits_.max_sweep_points;
+  return cost;
+}
+
+study::StudySpec Service::checked_study(std::string_view body) const {
   const study::StudySpec spec = decode_body(body, [&](std::string_view text) {
     return codec::decode_study_submission(text, limits_.max_sweep_points);
   });
@@ -153,9 +170,7 @@ codec::Submitted Service::submit_study(std::string_view body, Key idempotency_ke
     check_time_budget(grid_of(*spec.validation, "validation"), limits_.max_simulated_time_s,
                       "validation");
   }
-  const std::uint64_t maxeval = study::max_evaluations(spec);
-  return admitted(store_.admit_study(codec::encode_study(spec), maxeval, limits_.queue_limit, key),
-                  key, "studies", 1);
+  return spec;
 }
 
 codec::Health Service::health() {

@@ -15,6 +15,9 @@ namespace floatarm::server::codec {
 std::string error_document(const std::string& message, const std::string& field);
 
 std::string submitted_document(const Submitted& submitted);
+// {"evaluations", "training_points", "validation_points", "scenarios",
+//  "report_scenarios", "max_sweep_points"}
+std::string study_cost_document(const StudyCost& cost);
 std::string health_document(const Health& health);
 
 // GET /workers: {"backend", "lease_s", "items": [{"id", "host", "pid", "role",

@@ -26,6 +26,15 @@ struct Submitted {
   std::string location() const { return "/api/v1/" + collection + "/" + std::to_string(id); }
 };
 
+// What a study would cost (POST /api/v1/studies/cost): its evaluations, each
+// a run of the training grid, and the reports' grids at the end.
+struct StudyCost {
+  std::uint64_t evaluations = 0;  // at most: maxeval per run, or the design's size
+  std::uint64_t training_points = 0;
+  std::uint64_t validation_points = 0;
+  std::uint64_t max_sweep_points = 0;  // the server's per-submission budget
+};
+
 struct Health {
   std::string version;
   unsigned workers = 0;

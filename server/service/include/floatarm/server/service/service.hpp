@@ -19,6 +19,7 @@
 #include "floatarm/server/service/sweep_grids.hpp"
 #include "floatarm/server/service/worker_pool.hpp"
 #include "floatarm/server/store/store.hpp"
+#include "floatarm/study/study.hpp"
 
 namespace floatarm::server::service {
 
@@ -44,6 +45,9 @@ class Service {
   codec::Submitted submit_job(std::string_view body, Key idempotency_key = std::nullopt);
   codec::Submitted submit_sweep(std::string_view body, Key idempotency_key = std::nullopt);
   codec::Submitted submit_study(std::string_view body, Key idempotency_key = std::nullopt);
+  // What the study would cost, checked as submit_study checks it (the same
+  // errors), without admitting it (docs/api.md, POST /api/v1/studies/cost).
+  codec::StudyCost study_cost(std::string_view body) const;
 
   codec::Health health();
   store::JobRow job(std::int64_t id);
@@ -80,6 +84,8 @@ class Service {
   store::TimeMs lease_ms() const { return store_.lease_ms(); }
 
  private:
+  // A study document decoded and checked against the server's limits.
+  study::StudySpec checked_study(std::string_view body) const;
   // The submission an admission made: its resource, the replay of the key's
   // earlier use, or QueueFull for `units`.
   codec::Submitted admitted(const store::Admission& admission,
