@@ -155,7 +155,10 @@ TEST(SweepRunner, CancellingStopsTheRunningPointsAndDeliversOnlyFinishedOnes) {
   EXPECT_GE(r.done, 1u);
   EXPECT_LE(r.done, 2u);
   EXPECT_EQ(r.points.size(), r.done);
-  EXPECT_EQ(cache.starts.load(), 3);
+  // The other worker may be taking its next point as the third start cancels
+  // (both asked the cache before either saw the cancel): 3 or 4 starts.
+  EXPECT_GE(cache.starts.load(), 3);
+  EXPECT_LE(cache.starts.load(), 4);
   for (const PointResult& p : r.points) EXPECT_NE(p.result.termination, core::Termination::Stopped);
 
   CancellationToken before;
