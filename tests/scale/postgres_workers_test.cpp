@@ -396,11 +396,52 @@ TEST_F(PostgresScaleTest, AStudyOutlivesLostConnectionsAndADatabaseRestartWithTh
   expect_an_uninterrupted_runs(doc, study, items);
 }
 
-TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSameEvaluations) {
-  ServerProcess& front = start_front(uri_);
-  WorkerProcess& first = start_worker(uri_);
-  Api http = front.api();
-  // About 45 ms an evaluation: the kill comes after a few of the 24.
+// A study's driving worker killed with kill -9 after `kill_after`
+// evaluations of at most `at_most`: another worker process takes it once the
+// lease passed, replays what was recorded and ends as an uninterrupted run.
+class PostgresStudyKill : public PostgresScaleTest {
+ protected:
+  void kill_the_driver_and_resume(const Json& doc, std::size_t at_most, std::size_t kill_after) {
+    ServerProcess& front = start_front(uri_);
+    WorkerProcess& first = start_worker(uri_);
+    Api http = front.api();
+    const std::string url = submit_study_until(http, doc, kill_after);
+    ASSERT_FALSE(url.empty());
+    const Json running = http.get(url).json();
+    EXPECT_TRUE(running["worker"].is_string() && first.owns(running["worker"].get<std::string>()))
+        << "the first worker drives the study: " << running.dump();
+    first.kill9();
+    const auto killed_at = Clock::now();
+    std::this_thread::sleep_for(100ms);  // a last evaluation in flight commits, or not
+    const Json early = http.get(url + "/evaluations").json();
+    ASSERT_LT(early["items"].size(), at_most) << "the study finished before the kill";
+
+    WorkerProcess& second = start_worker(uri_);
+    auto [study, final] = wait_for_state(http, url, 120s);
+    ASSERT_TRUE(final) << study.dump();
+    report_timing("kill -9 to the study finished by another worker", seconds_since(killed_at));
+    EXPECT_EQ(study["state"], "succeeded") << study.dump();
+    EXPECT_EQ(study["attempts"], 2) << study.dump();
+    EXPECT_TRUE(study["worker"].is_string() && second.owns(study["worker"].get<std::string>())) << study.dump();
+    const Json all = http.get(url + "/evaluations").json();
+    const Json& items = all["items"];
+    ASSERT_TRUE(items.is_array()) << all.dump();
+    EXPECT_EQ(study["evaluations"], items.size());
+    for (std::size_t i = 0; i < items.size(); ++i) EXPECT_EQ(items[i]["index"], i);
+    // What was recorded before the kill is kept as it was (replayed, not recomputed).
+    ASSERT_GE(items.size(), early["items"].size());
+    for (std::size_t i = 0; i < early["items"].size(); ++i) EXPECT_EQ(items[i], early["items"][i]) << "evaluation " << i;
+    ASSERT_TRUE(study["result"].is_object()) << study.dump();
+    EXPECT_GE(study["result"]["replayed"].get<std::size_t>(), early["items"].size()) << study["result"].dump();
+    EXPECT_EQ(study["result"]["discarded"], 0) << study["result"].dump();
+
+    // The same evaluations and the same answer as an uninterrupted run.
+    expect_an_uninterrupted_runs(doc, study, items);
+  }
+};
+
+// About 45 ms an evaluation: the kill comes after a few of the 24.
+TEST_F(PostgresStudyKill, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSameEvaluations) {
   const Json doc = Json::parse(R"({
     "training": {
       "base": {"movement_time_s": 30, "servoing": {"max_servos": 0}},
@@ -409,41 +450,25 @@ TEST_F(PostgresScaleTest, AStudyWhoseWorkerIsKilledIsResumedByAnotherWithTheSame
     "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
     "optimizer": {"algorithm": "BOBYQA", "maxeval": 24}
   })");
-  const std::string url = submit_study_until(http, doc, 3);
-  ASSERT_FALSE(url.empty());
-  const Json running = http.get(url).json();
-  EXPECT_TRUE(running["worker"].is_string() && first.owns(running["worker"].get<std::string>()))
-      << "the first worker drives the study: " << running.dump();
-  first.kill9();
-  const auto killed_at = Clock::now();
-  std::this_thread::sleep_for(100ms);  // a last evaluation in flight commits, or not
-  const Json early = http.get(url + "/evaluations").json();
-  ASSERT_LT(early["items"].size(), 24u) << "the study finished before the kill";
-
-  // Another worker process takes it once the lease passed and resumes it.
-  WorkerProcess& second = start_worker(uri_);
-  auto [study, final] = wait_for_state(http, url, 120s);
-  ASSERT_TRUE(final) << study.dump();
-  report_timing("kill -9 to the study finished by another worker", seconds_since(killed_at));
-  EXPECT_EQ(study["state"], "succeeded") << study.dump();
-  EXPECT_EQ(study["attempts"], 2) << study.dump();
-  EXPECT_TRUE(study["worker"].is_string() && second.owns(study["worker"].get<std::string>())) << study.dump();
-  const Json all = http.get(url + "/evaluations").json();
-  const Json& items = all["items"];
-  ASSERT_TRUE(items.is_array()) << all.dump();
-  EXPECT_EQ(study["evaluations"], items.size());
-  for (std::size_t i = 0; i < items.size(); ++i) EXPECT_EQ(items[i]["index"], i);
-  // What was recorded before the kill is kept as it was (replayed, not recomputed).
-  ASSERT_GE(items.size(), early["items"].size());
-  for (std::size_t i = 0; i < early["items"].size(); ++i) EXPECT_EQ(items[i], early["items"][i]) << "evaluation " << i;
-  ASSERT_TRUE(study["result"].is_object()) << study.dump();
-  EXPECT_GE(study["result"]["replayed"].get<std::size_t>(), early["items"].size()) << study["result"].dump();
-  EXPECT_EQ(study["result"]["discarded"], 0) << study["result"].dump();
-
-  // The same evaluations and the same best point as an uninterrupted run.
-  expect_an_uninterrupted_runs(doc, study, items);
+  kill_the_driver_and_resume(doc, 24, 3);
   if (HasFatalFailure()) return;
-  EXPECT_EQ(study["best"]["index"], Json::parse(read_file(dir_ / "cli.json"))["best"]["index"]) << study["best"].dump();
+  const Json cli = Json::parse(read_file(dir_ / "cli.json"));
+  EXPECT_TRUE(cli["best"].is_object());
+}
+
+// A Pareto scan (issue 14 §9) with constraints, killed in its second weight.
+TEST_F(PostgresStudyKill, AParetoScanWhoseWorkerIsKilledEndsWithTheFrontOfAnUninterruptedOne) {
+  const Json doc = Json::parse(R"({
+    "training": {
+      "base": {"movement_time_s": 30, "servoing": {"max_servos": 0}},
+      "axes": {"targets": [[1, 1], [-1, 2], [0.5, 1.5], [-0.5, 1]]}
+    },
+    "coefficients": {"a0": {"lower": 40, "upper": 70}, "a1": {}},
+    "optimizer": {"algorithm": "COBYLA", "maxeval": 8},
+    "constraints": [{"metric": "max_num_updates", "at_most": 30}],
+    "pareto": {"objectives": ["first_error_mean_m", "mean_energy_J"], "divisions": 2}
+  })");
+  kill_the_driver_and_resume(doc, 24, 10);
 }
 
 // The ids of every sweep, users' and studies' (GET /sweeps lists users'

@@ -193,6 +193,12 @@ class ScaleTest : public ApiTest {
           << "evaluation " << i << ": " << items[i].dump() << "\nuninterrupted: " << records[i].dump();
     }
     ASSERT_EQ(records.size(), items.size());
+    if (study.contains("result") && study["result"].is_object()) {  // the answer, whatever the kind
+      EXPECT_EQ(study["result"]["best"]["coefficients"], expected["best"]["coefficients"]);  // not its wall time
+      EXPECT_EQ(study["result"]["best"]["objective"], expected["best"]["objective"]);
+      EXPECT_EQ(study["result"]["pareto"], expected["pareto"]);
+    }
+    if (doc.contains("pareto")) return;  // a scan's best so far is per weight; its answer is the knee
     ASSERT_TRUE(study["best"].is_object()) << study.dump();
     EXPECT_EQ(study["best"]["coefficients"], expected["best"]["coefficients"]) << study["best"].dump();
     EXPECT_EQ(study["best"]["objective"]["value"], expected["best"]["objective"]["value"]) << study["best"].dump();
