@@ -31,9 +31,9 @@
 //   N = 8192: standard errors of 0.005-0.018 for actual errors under 0.002);
 //   an interval is conservative.
 //
-// Not yet a study kind: the server's Morris and Sobol studies over the nine
-// coefficients (their designs as grids, the cost refused past a limit) come
-// next (issue 14 §5).
+// The study kinds over the coefficients that use these (their designs run
+// as a study's evaluations, the cost refused past a limit) are in
+// sensitivity_study.hpp.
 //
 // Everything is deterministic for a given seed.
 
