@@ -40,7 +40,19 @@ double objective_of(Json& item) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-class Studies : public ApiTest {};
+class Studies : public ApiTest {
+ protected:
+  // Submits `doc` and waits until it succeeded: its url and final state.
+  void run_to_success(Api& http, const Json& doc, std::string& url, Json& study) {
+    const Json accepted = submit(http, "/api/v1/studies", doc.dump());
+    ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
+    url = url_of("studies", accepted["id"]);
+    auto [state, final] = wait_for_state(http, url, 90s);
+    study = state;
+    ASSERT_TRUE(final) << study.dump();
+    ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  }
+};
 
 TEST_F(Studies, TinyStudyIncrementalEvaluationsAndResult) {
   start_server();
@@ -213,12 +225,9 @@ TEST_F(Studies, AConstrainedStudyShowsEveryEvaluationsConstraint) {
   Json doc = tiny_study();
   doc["optimizer"] = {{"algorithm", "COBYLA"}, {"maxeval", 8}};
   doc["constraints"] = Json::parse(R"([{"metric": "mean_energy_J", "at_most": 1, "reference": "paper"}])");
-  Json accepted = submit(http, "/api/v1/studies", doc.dump());
-  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
-  const std::string url = url_of("studies", accepted["id"]);
-  auto [study, final] = wait_for_state(http, url, 90s);
-  ASSERT_TRUE(final) << study.dump();
-  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  std::string url;
+  Json study;
+  ASSERT_NO_FATAL_FAILURE(run_to_success(http, doc, url, study));
   Json& result = study["result"];
   ASSERT_EQ(result["constraints"].size(), 1u) << result.dump();
   EXPECT_EQ(result["constraints"][0]["metric"], "mean_energy_J");
@@ -261,12 +270,9 @@ TEST_F(Studies, TheBestIsTheLowestFeasibleEvaluation) {
   Json doc = tiny_study();
   doc["optimizer"] = {{"algorithm", "COBYLA"}, {"maxeval", 8}};
   doc["constraints"] = Json::parse(R"([{"metric": "max_num_updates", "at_most": 14}])");
-  Json accepted = submit(http, "/api/v1/studies", doc.dump());
-  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
-  const std::string url = url_of("studies", accepted["id"]);
-  auto [study, final] = wait_for_state(http, url, 90s);
-  ASSERT_TRUE(final) << study.dump();
-  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  std::string url;
+  Json study;
+  ASSERT_NO_FATAL_FAILURE(run_to_success(http, doc, url, study));
   Json items = http.get(url + "/evaluations").json()["items"];
   double feasible_best = std::numeric_limits<double>::infinity();
   double infeasible_best = std::numeric_limits<double>::infinity();
@@ -292,12 +298,9 @@ TEST_F(Studies, AParetoScanServesItsFront) {
   Json doc = tiny_study();
   doc["optimizer"] = {{"algorithm", "COBYLA"}, {"maxeval", 6}};
   doc["pareto"] = {{"objectives", {"first_error_mean_m", "mean_energy_J"}}, {"divisions", 2}};
-  Json accepted = submit(http, "/api/v1/studies", doc.dump());
-  ASSERT_TRUE(accepted.contains("id")) << accepted.dump();
-  const std::string url = url_of("studies", accepted["id"]);
-  auto [study, final] = wait_for_state(http, url, 90s);
-  ASSERT_TRUE(final) << study.dump();
-  ASSERT_EQ(study["state"], "succeeded") << study.dump();
+  std::string url;
+  Json study;
+  ASSERT_NO_FATAL_FAILURE(run_to_success(http, doc, url, study));
   EXPECT_EQ(study["maxeval"], 3 * 6);  // maxeval per weight
   Json& pareto = study["result"]["pareto"];
   ASSERT_TRUE(pareto.is_object()) << study["result"].dump();

@@ -16,9 +16,12 @@
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/study.hpp"
+#include "study_fixtures.hpp"
 
 namespace floatarm::study {
 namespace {
+
+using testing::field_of;
 
 // J = ((a0 − 60)/10)² + ((c1 − 66)/10)², unconstrained optimum (60, 66), and
 // two metrics that are plain functions of the coefficients:
@@ -145,15 +148,6 @@ TEST(Constraints, NoConstraintsMeansEveryEvaluationIsFeasible) {
   EXPECT_NEAR(r.result.fitted[0], 60.0, 1e-3);
 }
 
-std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::SpecError& e) {
-    return e.field();
-  }
-  return "";
-}
-
 TEST(Constraints, BadConstraintsAndAlgorithmsThatCannotTakeThemAreRefused) {
   const auto refused = [](const OptimizerSpec& spec, const std::vector<ConstraintSpec>& constraints) {
     return field_of([&] { validate(constraints, spec); });
@@ -191,13 +185,7 @@ TEST(Constraints, AResumedConstrainedStudyAsksWhatAnUninterruptedOneAsks) {
     const OptimizerSpec spec = optimizer(algorithm, 1000);
     const StudyRun whole = run(spec, constraints);
 
-    struct StopAfter final : StudyObserver {
-      CancellationToken token;
-      int calls = 0;
-      void on_evaluation(const EvaluationRecord&, const EvaluationRecord*) override {
-        if (++calls == 12) token.cancel();
-      }
-    } stop;
+    testing::StopAfter stop(12);
     InMemoryEvaluationStore store;
     MeteredQuadratic objective;
     StudyOptions options;

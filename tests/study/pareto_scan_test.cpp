@@ -19,9 +19,12 @@
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/study.hpp"
+#include "study_fixtures.hpp"
 
 namespace floatarm::study {
 namespace {
+
+using testing::field_of;
 
 class TwoQuadratics final : public Objective {
  public:
@@ -185,13 +188,7 @@ TEST(ParetoScan, AResumedScanAsksWhatAnUninterruptedOneAsks) {
   const ParetoSpec spec = two_objectives(Scalarisation::Chebyshev);
   const Scan whole = scan(spec, bobyqa(30));
 
-  struct StopAfter final : StudyObserver {
-    CancellationToken token;
-    int calls = 0;
-    void on_evaluation(const EvaluationRecord&, const EvaluationRecord*) override {
-      if (++calls == 100) token.cancel();
-    }
-  } stop;
+  testing::StopAfter stop(100);
   InMemoryEvaluationStore store;
   StudyOptions options;
   options.store = &store;
@@ -233,15 +230,6 @@ TEST(ParetoScan, ConstraintsCutTheFront) {
     EXPECT_GE(q.objectives[0], 1.25 * (1.0 - 1e-6));
   }
   EXPECT_GT(r.infeasible_evaluations, 0u);
-}
-
-std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::SpecError& e) {
-    return e.field();
-  }
-  return "";
 }
 
 TEST(ParetoScan, BadScansAreRefusedNamingTheField) {

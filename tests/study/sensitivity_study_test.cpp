@@ -15,9 +15,12 @@
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/study.hpp"
+#include "study_fixtures.hpp"
 
 namespace floatarm::study {
 namespace {
+
+using testing::field_of;
 
 class KnownSensitivities final : public Objective {
  public:
@@ -125,13 +128,7 @@ TEST(SensitivityStudy, AResumedDesignGivesTheSameIndices) {
   spec.metrics = {Metric::FirstErrorMean};
   const StudyResult whole = run(spec);
 
-  struct StopAfter final : StudyObserver {
-    CancellationToken token;
-    int calls = 0;
-    void on_evaluation(const EvaluationRecord&, const EvaluationRecord*) override {
-      if (++calls == 7) token.cancel();
-    }
-  } stop;
+  testing::StopAfter stop(7);
   InMemoryEvaluationStore store;
   StudyOptions options;
   options.store = &store;
@@ -149,15 +146,6 @@ TEST(SensitivityStudy, AResumedDesignGivesTheSameIndices) {
   const MetricSensitivity& b = find(*whole.sensitivity, Metric::FirstErrorMean, std::nullopt);
   EXPECT_EQ(a.morris.mu, b.morris.mu);
   EXPECT_EQ(a.morris.sigma, b.morris.sigma);
-}
-
-std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::SpecError& e) {
-    return e.field();
-  }
-  return "";
 }
 
 TEST(SensitivityStudy, BadDesignsAreRefusedNamingTheField) {

@@ -7,8 +7,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
+#include <string>
 
 #include "floatarm/core/scenario_result.hpp"
+#include "floatarm/core/spec_error.hpp"
+#include "floatarm/study/study.hpp"
 #include "floatarm/study/sweep_spec.hpp"
 
 namespace floatarm::study::testing {
@@ -30,6 +34,27 @@ inline SweepSpec tiny_sweep() {
   sweep.axes.targets = TargetList{core::Vec3(0.0, 1.0, 0.0), core::Vec3(-1.0, -1.0, 0.0)};
   return sweep;
 }
+
+// The field a SpecError names, or "" when `f` throws none.
+inline std::string field_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::SpecError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+// Cancels its token at the `after`-th evaluation: a study stopped part way.
+struct StopAfter final : StudyObserver {
+  explicit StopAfter(int after) : after(after) {}
+  void on_evaluation(const EvaluationRecord&, const EvaluationRecord*) override {
+    if (++calls == after) token.cancel();
+  }
+  CancellationToken token;
+  int after;
+  int calls = 0;
+};
 
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

@@ -23,6 +23,8 @@
 namespace floatarm::study {
 namespace {
 
+using testing::field_of;
+
 using core::SpecError;
 
 // Optimum at a0 = 48, c1 = 66, inside the default box and away from the start (55, 60).
@@ -48,15 +50,6 @@ double min_recorded(const std::vector<EvaluationRecord>& records) {
     if (!r.failed) best = std::min(best, r.objective);
   }
   return best;
-}
-
-std::string field_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const SpecError& e) {
-    return e.field();
-  }
-  return "";
 }
 
 TEST(Study, LocalAlgorithmsReachTheKnownOptimum) {
