@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 #include <variant>
 
 #include "floatarm/core/spec_error.hpp"
@@ -50,8 +51,11 @@ double first_movement_c_f(const SweepGrid& grid, const PointResult& p) {
       .c_f_percent;
 }
 
+// Each point's first-movement c_f, computed once (it builds the point's scenario).
+using CfOfPoint = std::unordered_map<const PointResult*, double>;
+
 // J and the evaluation vector over `points` (any subset of the grid's).
-ObjectiveValue value_of_points(const ObjectiveSpec& spec, const SweepGrid& grid,
+ObjectiveValue value_of_points(const ObjectiveSpec& spec, const CfOfPoint& c_f_of,
                                const std::vector<const PointResult*>& points) {
   ObjectiveValue out;
   ObjectiveComponents& c = out.components;
@@ -83,7 +87,7 @@ ObjectiveValue value_of_points(const ObjectiveSpec& spec, const SweepGrid& grid,
     servos.push_back(r.servos());
     displacement.push_back(r.base.final_displacement_m);
     rotation.push_back(r.base.final_rotation_rad);
-    if (const double cf = first_movement_c_f(grid, p); std::isfinite(cf)) c_f.push_back(cf);
+    if (const double cf = c_f_of.at(point); std::isfinite(cf)) c_f.push_back(cf);
   }
   if (c.points == 0) throw std::runtime_error("the grid has no points");
   if (c.failed_points == c.points) {
@@ -121,7 +125,9 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& 
   for (const PointResult& p : points) all.push_back(&p);
   std::sort(all.begin(), all.end(),
             [](const PointResult* a, const PointResult* b) { return a->point.index < b->point.index; });
-  ObjectiveValue out = value_of_points(spec, grid, all);
+  CfOfPoint c_f_of;
+  for (const PointResult* p : all) c_f_of.emplace(p, first_movement_c_f(grid, *p));
+  ObjectiveValue out = value_of_points(spec, c_f_of, all);
   // The same metrics per mass ratio, when the grid has several (ascending).
   std::vector<double> mass_ratios;
   for (const PointResult& p : points) mass_ratios.push_back(p.point.mass_ratio);
@@ -137,7 +143,7 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& 
     m.mass_ratio = mass_ratio;
     m.points = group.size();
     try {
-      const ObjectiveComponents c = value_of_points(spec, grid, group).components;
+      const ObjectiveComponents c = value_of_points(spec, c_f_of, group).components;
       for (const MetricInfo& info : kMetricTable) m.metrics.push_back(c.*info.member);
     } catch (const std::runtime_error&) {  // every point of the group failed
       m.metrics.assign(kMetricTable.size(), std::numeric_limits<double>::quiet_NaN());
