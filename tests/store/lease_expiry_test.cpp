@@ -53,12 +53,13 @@ TEST_P(StoreLeases, ExpiredRowsAreRequeuedThenFailed) {
       ASSERT_TRUE(store.claim_job("w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
       ASSERT_TRUE(store.claim_point(sweep, "w"));
-      ASSERT_TRUE(store.claim_study("w"));
+      const auto claimed_study = store.claim_study("w");
+      ASSERT_TRUE(claimed_study);
       EvaluationRow evaluation;
       evaluation.index = static_cast<std::uint64_t>(attempt - 1);
       evaluation.coefficients_json = "[1]";
       evaluation.components_json = "{}";
-      store.append_evaluation(study, evaluation, 1.0, "{}");
+      ASSERT_TRUE(store.append_evaluation(study, claim_of(*claimed_study), evaluation, 1.0, "{}"));
     }
     wait_past_lease();
     const auto store_owner = open();

@@ -431,15 +431,16 @@ TEST(PostgresSmoke, StudiesAppendAndFinish) {
   evaluation.coefficients_json = "[1]";
   evaluation.objective = 2.5;
   evaluation.components_json = "{}";
-  store->append_evaluation(id, evaluation, 2.5, "{\"best\":0}");
-  store->append_evaluation(id, evaluation, 2.5, "{\"best\":0}");  // a repeat is fine
+  const Claim claim = claim_of(*study);
+  EXPECT_TRUE(store->append_evaluation(id, claim, evaluation, 2.5, "{\"best\":0}"));
+  EXPECT_TRUE(store->append_evaluation(id, claim, evaluation, 2.5, "{\"best\":0}"));  // a repeat is fine
   evaluation.index = 1;
   evaluation.objective = std::nan("");
-  store->append_evaluation(id, evaluation, 2.5, "{\"best\":0}");
+  EXPECT_TRUE(store->append_evaluation(id, claim, evaluation, 2.5, "{\"best\":0}"));
   const auto evaluations = store->evaluations(id);
   ASSERT_EQ(evaluations.size(), 2u);
   EXPECT_TRUE(std::isnan(evaluations[1].objective));
-  store->discard_evaluations_from(id, 1);
+  EXPECT_TRUE(store->discard_evaluations_from(id, claim, 1));
   EXPECT_EQ(store->study(id)->evaluations, 1u);
   EXPECT_EQ(store->cancel_study(id).state, State::Running);
   EXPECT_TRUE(store->study_cancel_requested(id));

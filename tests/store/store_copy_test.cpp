@@ -123,7 +123,8 @@ Filled fill(Store& store) {
     row.wall_time_s = 0.125;
     row.failed = i == 1;
     row.message = i == 1 ? "diverged" : "";
-    store.append_evaluation(study, row, 1.0 / 3.0, "{\"index\":0}");
+    EXPECT_TRUE(store.append_evaluation(study, claim_of(*claimed_study), row, 1.0 / 3.0,
+                                        "{\"index\":0}"));
   }
   StudyOutcome study_ok;
   study_ok.state = State::Succeeded;

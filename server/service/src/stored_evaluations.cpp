@@ -1,6 +1,8 @@
 #include "floatarm/server/service/stored_evaluations.hpp"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "floatarm/server/codec/study_documents.hpp"
 #include "store_retry.hpp"
@@ -26,10 +28,18 @@ std::optional<study::EvaluationRecord> best_of(const std::vector<study::Evaluati
   return best;
 }
 
-StoredEvaluations::StoredEvaluations(store::Store& store, std::int64_t study_id,
+StudyTakenBack::StudyTakenBack(std::int64_t study_id)
+    : std::runtime_error("study " + std::to_string(study_id) +
+                         ": its lease was taken back; another claim holds it now") {}
+
+StoredEvaluations::StoredEvaluations(store::Store& store, std::int64_t study_id, store::Claim claim,
                                      std::vector<study::Coefficient> names,
                                      const study::CancellationToken& stop)
-    : store_(store), study_id_(study_id), names_(std::move(names)), stop_(stop) {}
+    : store_(store),
+      study_id_(study_id),
+      claim_(std::move(claim)),
+      names_(std::move(names)),
+      stop_(stop) {}
 
 std::vector<study::EvaluationRecord> StoredEvaluations::load() {
   std::vector<study::EvaluationRecord> records;
@@ -52,17 +62,16 @@ void StoredEvaluations::append(const study::EvaluationRecord& record) {
   }
   const store::EvaluationRow row = codec::evaluation_row(record);
   // Idempotent for an index already stored, so a retry after a lost answer is safe.
-  until_the_store_answers(stop_, [&] {
-    store_.append_evaluation(study_id_, row, best_objective, best_json);
-    return true;
+  const bool held = until_the_store_answers(stop_, [&] {
+    return store_.append_evaluation(study_id_, claim_, row, best_objective, best_json);
   });
+  if (!held) throw StudyTakenBack(study_id_);
 }
 
 void StoredEvaluations::discard_from(std::uint64_t index) {
-  until_the_store_answers(stop_, [&] {
-    store_.discard_evaluations_from(study_id_, index);
-    return true;
-  });
+  const bool held = until_the_store_answers(
+      stop_, [&] { return store_.discard_evaluations_from(study_id_, claim_, index); });
+  if (!held) throw StudyTakenBack(study_id_);
   load();  // the best among what is left
 }
 

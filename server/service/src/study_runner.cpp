@@ -28,7 +28,8 @@ StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, study
   StudyRun run;
   try {
     const study::StudySpec spec = codec::decode_study(row.spec_json);
-    StoredEvaluations evaluations(store, row.id, coefficient_names(spec), cancel);
+    StoredEvaluations evaluations(store, row.id, store::claim_of(row), coefficient_names(spec),
+                                  cancel);
     study::StudyOptions options;
     options.store = &evaluations;
     options.cancel = &cancel;
@@ -44,6 +45,10 @@ StudyRun run_stored_study(store::Store& store, const store::StudyRow& row, study
   } catch (const StoreAway&) {
     // Stopped while the database was away: not the study's failure. Its
     // rows stay; the next claim (here or elsewhere) resumes it.
+    run.interrupted = true;
+  } catch (const StudyTakenBack&) {
+    // Another claim holds the study since this one's lease passed: it goes
+    // on from the rows; this driver records nothing more.
     run.interrupted = true;
   } catch (const core::SpecError& e) {
     run.outcome.state = store::State::Failed;

@@ -2,6 +2,7 @@
 // that moves the study's counter and best, so a restart resumes from a
 // consistent prefix of evaluations.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -21,6 +22,24 @@ bool same_evaluation(const EvaluationRow& stored, const EvaluationRow& row) {
          stored.components_json == row.components_json &&
          same_number(stored.wall_time_s, as_stored(row.wall_time_s)) &&
          stored.failed == row.failed && stored.message == row.message;
+}
+
+// The study's evaluation count while `claim` holds it (running under this
+// worker and attempt); nothing once its lease was taken back, so a driver
+// that outlived its lease cannot write beside the one that claimed it since.
+// The study's row stays locked to the end of the transaction: a study's
+// evaluations are written one transaction at a time, and a claim waits.
+std::optional<std::uint64_t> held_study_evaluations(pg::Connection& connection,
+                                                    std::int64_t study_id, const Claim& claim) {
+  const pg::Result study = connection.exec(
+      "SELECT evaluations, state = 'running' AND worker = $2 AND attempts = $3::int "
+      "FROM studies WHERE id = $1 FOR NO KEY UPDATE",
+      pg::Params().add(study_id).add(claim.worker).add(claim.attempt));
+  if (study.rows() == 0) {
+    throw std::logic_error("study evaluations: no study " + std::to_string(study_id));
+  }
+  if (!study.boolean(0, 1)) return std::nullopt;
+  return study.uint64(0, 0);
 }
 
 }  // namespace
@@ -61,18 +80,15 @@ std::vector<EvaluationRow> PostgresStore::evaluations_after(std::int64_t study_i
   });
 }
 
-void PostgresStore::append_evaluation(std::int64_t study_id, const EvaluationRow& row,
+bool PostgresStore::append_evaluation(std::int64_t study_id, const Claim& claim,
+                                      const EvaluationRow& row,
                                       std::optional<double> best_objective,
                                       const std::string& best_json) {
-  impl_->run([&](pg::Connection& connection) {
+  return impl_->run([&](pg::Connection& connection) {
     pg::Transaction transaction(connection);
-    // The study's row locked first: appends to one study are one at a time.
-    const pg::Result study = connection.exec(
-        "SELECT evaluations FROM studies WHERE id = $1 FOR NO KEY UPDATE", pg::Params().add(study_id));
-    if (study.rows() == 0) {
-      throw std::logic_error("append_evaluation: no study " + std::to_string(study_id));
-    }
-    const std::uint64_t count = study.uint64(0, 0);
+    const std::optional<std::uint64_t> held = held_study_evaluations(connection, study_id, claim);
+    if (!held) return false;  // fenced out: another claim holds the study now
+    const std::uint64_t count = *held;
     if (row.index < count) {
       // A repeat after a lost acknowledgement is fine; a different evaluation
       // under a stored index means the caller's count is wrong.
@@ -80,7 +96,7 @@ void PostgresStore::append_evaluation(std::int64_t study_id, const EvaluationRow
           std::string("SELECT ") + pg::kEvaluationColumns +
               " FROM study_evaluations WHERE study_id = $1 AND eval_index = $2::bigint",
           pg::Params().add(study_id).add(row.index));
-      if (stored.rows() == 1 && same_evaluation(pg::read_evaluation(stored, 0), row)) return;
+      if (stored.rows() == 1 && same_evaluation(pg::read_evaluation(stored, 0), row)) return true;
       throw std::logic_error("append_evaluation: study " + std::to_string(study_id) +
                              " already has a different evaluation " + std::to_string(row.index));
     }
@@ -109,17 +125,23 @@ void PostgresStore::append_evaluation(std::int64_t study_id, const EvaluationRow
             .add(best_objective)
             .add(best_json));
     transaction.commit();
+    return true;
   });
 }
 
-void PostgresStore::discard_evaluations_from(std::int64_t study_id, std::uint64_t index) {
-  impl_->run([&](pg::Connection& connection) {
+bool PostgresStore::discard_evaluations_from(std::int64_t study_id, const Claim& claim,
+                                             std::uint64_t index) {
+  return impl_->run([&](pg::Connection& connection) {
+    pg::Transaction transaction(connection);
+    if (!held_study_evaluations(connection, study_id, claim)) return false;  // fenced out
     // Indices are 0..n-1 without gaps, so the count left is min(n, index).
     connection.exec(
         "WITH discarded AS (DELETE FROM study_evaluations WHERE study_id = $1 "
         "AND eval_index >= $2::bigint) "
         "UPDATE studies SET evaluations = LEAST(evaluations, $2::bigint) WHERE id = $1",
         pg::Params().add(study_id).add(index));
+    transaction.commit();
+    return true;
   });
 }
 

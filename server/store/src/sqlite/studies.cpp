@@ -3,6 +3,7 @@
 // consistent prefix of evaluations.
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,22 @@ bool same_evaluation(const EvaluationRow& stored, const EvaluationRow& row) {
          stored.components_json == row.components_json &&
          same_number(stored.wall_time_s, as_stored(row.wall_time_s)) &&
          stored.failed == row.failed && stored.message == row.message;
+}
+
+// The study's evaluation count while `claim` holds it (running under this
+// worker and attempt); nothing once its lease was taken back, so a driver
+// that outlived its lease cannot write beside the one that claimed it since.
+std::optional<std::uint64_t> held_study_evaluations(sqlite::Connection& connection,
+                                                    std::int64_t study_id, const Claim& claim) {
+  auto query = connection.prepare(
+      "SELECT evaluations, state = 'running' AND worker = ?2 AND attempts = ?3 "
+      "FROM studies WHERE id = ?1");
+  query->bind(1, study_id).bind(2, claim.worker).bind(3, claim.attempt);
+  if (!query->step()) {
+    throw std::logic_error("study evaluations: no study " + std::to_string(study_id));
+  }
+  if (query->column_int(1) == 0) return std::nullopt;
+  return query->column_uint64(0);
 }
 
 }  // namespace
@@ -68,19 +85,14 @@ std::vector<EvaluationRow> SqliteStore::evaluations_after(std::int64_t study_id,
   return rows;
 }
 
-void SqliteStore::append_evaluation(std::int64_t study_id, const EvaluationRow& row,
-                              std::optional<double> best_objective, const std::string& best_json) {
+bool SqliteStore::append_evaluation(std::int64_t study_id, const Claim& claim,
+                                    const EvaluationRow& row, std::optional<double> best_objective,
+                                    const std::string& best_json) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
-  std::uint64_t count = 0;
-  {
-    auto query = connection->prepare("SELECT evaluations FROM studies WHERE id = ?1");
-    query->bind(1, study_id);
-    if (!query->step()) {
-      throw std::logic_error("append_evaluation: no study " + std::to_string(study_id));
-    }
-    count = query->column_uint64(0);
-  }
+  const std::optional<std::uint64_t> held = held_study_evaluations(*connection, study_id, claim);
+  if (!held) return false;  // fenced out: another claim holds the study now
+  const std::uint64_t count = *held;
   if (row.index < count) {
     // A repeat after a lost acknowledgement is fine; a different evaluation
     // under a stored index means the caller's count is wrong.
@@ -88,7 +100,7 @@ void SqliteStore::append_evaluation(std::int64_t study_id, const EvaluationRow& 
                                      " FROM study_evaluations WHERE study_id = ?1 "
                                      "AND eval_index = ?2");
     query->bind(1, study_id).bind(2, row.index);
-    if (query->step() && same_evaluation(read_evaluation(*query), row)) return;
+    if (query->step() && same_evaluation(read_evaluation(*query), row)) return true;
     throw std::logic_error("append_evaluation: study " + std::to_string(study_id) +
                            " already has a different evaluation " + std::to_string(row.index));
   }
@@ -120,11 +132,14 @@ void SqliteStore::append_evaluation(std::int64_t study_id, const EvaluationRow& 
     update->bind(1, study_id).bind(2, best_objective).bind(3, best_json).run();
   }
   transaction.commit();
+  return true;
 }
 
-void SqliteStore::discard_evaluations_from(std::int64_t study_id, std::uint64_t index) {
+bool SqliteStore::discard_evaluations_from(std::int64_t study_id, const Claim& claim,
+                                           std::uint64_t index) {
   auto connection = impl_->pool.acquire();
   sqlite::Transaction transaction(*connection);
+  if (!held_study_evaluations(*connection, study_id, claim)) return false;  // fenced out
   {
     auto discard = connection->prepare(
         "DELETE FROM study_evaluations WHERE study_id = ?1 AND eval_index >= ?2");
@@ -137,6 +152,7 @@ void SqliteStore::discard_evaluations_from(std::int64_t study_id, std::uint64_t 
     update->bind(1, study_id).bind(2, index).run();
   }
   transaction.commit();
+  return true;
 }
 
 bool SqliteStore::finish_study(std::int64_t id, const Claim& claim,

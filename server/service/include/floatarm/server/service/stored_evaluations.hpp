@@ -5,9 +5,16 @@
 // rows at the next start (study.hpp, "Resume") instead of recomputing it.
 // While the database is briefly away each call waits for it (store_retry.hpp)
 // until `stop` is set; then it throws StoreAway.
+//
+// Every write is fenced by the study's claim (store.hpp, append_evaluation):
+// once the lease was taken back (this process paused or cut off past it, and
+// another claimed the study), a write is refused and StudyTakenBack ends this
+// driver as interrupted, with nothing recorded; the claim that holds the
+// study now goes on from the stored rows.
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,10 +25,16 @@
 
 namespace floatarm::server::service {
 
+// A write refused because another claim holds the study now.
+class StudyTakenBack : public std::runtime_error {
+ public:
+  explicit StudyTakenBack(std::int64_t study_id);
+};
+
 class StoredEvaluations final : public study::EvaluationStore {
  public:
-  StoredEvaluations(store::Store& store, std::int64_t study_id, std::vector<study::Coefficient> names,
-                    const study::CancellationToken& stop);
+  StoredEvaluations(store::Store& store, std::int64_t study_id, store::Claim claim,
+                    std::vector<study::Coefficient> names, const study::CancellationToken& stop);
 
   std::vector<study::EvaluationRecord> load() override;
   void append(const study::EvaluationRecord& record) override;
@@ -30,6 +43,7 @@ class StoredEvaluations final : public study::EvaluationStore {
  private:
   store::Store& store_;
   std::int64_t study_id_;
+  store::Claim claim_;
   std::vector<study::Coefficient> names_;
   const study::CancellationToken& stop_;
   std::optional<study::EvaluationRecord> best_;

@@ -79,10 +79,11 @@ class SqliteStore final : public Store {
   std::optional<StudyRow> claim_study(const std::string& worker) override;
   std::vector<EvaluationRow> evaluations_after(std::int64_t study_id, std::int64_t after,
                                                std::uint64_t limit) override;
-  void append_evaluation(std::int64_t study_id, const EvaluationRow& row,
+  bool append_evaluation(std::int64_t study_id, const Claim& claim, const EvaluationRow& row,
                          std::optional<double> best_objective,
                          const std::string& best_json) override;
-  void discard_evaluations_from(std::int64_t study_id, std::uint64_t index) override;
+  bool discard_evaluations_from(std::int64_t study_id, const Claim& claim,
+                                std::uint64_t index) override;
   bool finish_study(std::int64_t id, const Claim& claim, const StudyOutcome& outcome) override;
   bool release_study(std::int64_t id, const Claim& claim) override;
   bool study_cancel_requested(std::int64_t id) override;

@@ -206,10 +206,16 @@ class Store {
                                                        std::uint64_t limit) = 0;
   // Appends (index must be the next one) and updates the study's counters and
   // best in the same transaction. Idempotent for an index already stored.
-  virtual void append_evaluation(std::int64_t study_id, const EvaluationRow& row,
-                                 std::optional<double> best_objective,
+  // Fenced like finish_study: written only while `claim` holds the study
+  // (running, same worker and attempt); false, with nothing written, once its
+  // lease was taken back, so a driver that outlived its lease (a pause, a lost
+  // database) cannot write beside the one that claimed the study after it.
+  virtual bool append_evaluation(std::int64_t study_id, const Claim& claim,
+                                 const EvaluationRow& row, std::optional<double> best_objective,
                                  const std::string& best_json) = 0;
-  virtual void discard_evaluations_from(std::int64_t study_id, std::uint64_t index) = 0;
+  // Drops evaluations with index >= `index`; fenced like append_evaluation.
+  virtual bool discard_evaluations_from(std::int64_t study_id, const Claim& claim,
+                                        std::uint64_t index) = 0;
   virtual bool finish_study(std::int64_t id, const Claim& claim, const StudyOutcome& outcome) = 0;
   // A study interrupted by a clean shutdown: back to queued with this attempt
   // not counted (it did not fail), its evaluations kept for the resume.
