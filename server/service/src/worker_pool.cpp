@@ -318,12 +318,27 @@ void WorkerPool::run_points(std::int64_t sweep_id, const std::vector<store::Poin
   std::vector<store::PointOutcome> outcomes;
   std::shared_ptr<const study::SweepGrid> grid;
   std::string error;
+  std::optional<store::SweepRow> sweep;
   try {
-    const std::optional<store::SweepRow> sweep = store_.sweep(sweep_id);
-    if (!sweep) return;
-    if (sweep->cancel_requested) {  // a cancel before the registration
-      for (auto& r : running) r->cancel();
+    sweep = store_.sweep(sweep_id);
+  } catch (const std::exception&) {
+    // The store is away (a cut connection, a restart): not the points'
+    // failure. They go back to the queue, or, if the store cannot take even
+    // that, their leases pass and they are queued again.
+    for (const store::PointRow& point : points) {
+      try {
+        store_.release_point(sweep_id, point.index, store::claim_of(point));
+      } catch (const std::exception&) {
+        break;
+      }
     }
+    return;
+  }
+  if (!sweep) return;
+  if (sweep->cancel_requested) {  // a cancel before the registration
+    for (auto& r : running) r->cancel();
+  }
+  try {
     grid = grids_.get(sweep_id, sweep->spec_json);
   } catch (const std::exception& e) {
     error = e.what();  // the spec cannot be read: every point fails with why
