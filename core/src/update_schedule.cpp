@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "floatarm/core/spec_error.hpp"
 
@@ -11,6 +12,7 @@ namespace {
 constexpr double kMaxFixedUpdates = 1e6;
 
 std::string join(const std::string& path, const char* field) {
+  if (*field == '\0') return path;
   return path.empty() ? std::string(field) : path + "." + field;
 }
 
@@ -102,6 +104,16 @@ void validate(const UpdateSchedule& schedule, const std::string& path) {
     }
   } else if (const auto* h = std::get_if<HeuristicUpdates>(&schedule)) {
     validate(h->coefficients, join(path, "coefficients"));
+  } else if (const auto* e = std::get_if<ExplicitUpdates>(&schedule)) {
+    if (e->at_percent.size() > kMaxExplicitUpdates) {
+      throw SpecError(join(path, "at_percent"),
+                      "has " + std::to_string(e->at_percent.size()) + " instants; at most " +
+                          std::to_string(kMaxExplicitUpdates));
+    }
+    for (std::size_t i = 0; i < e->at_percent.size(); ++i) {
+      const std::string element = join(path, "at_percent") + "[" + std::to_string(i) + "]";
+      require_percent(e->at_percent[i], element, "");
+    }
   }
 }
 
@@ -188,6 +200,8 @@ std::vector<double> update_times_percent(const UpdateSchedule& schedule, double 
   } else if (const auto* h = std::get_if<HeuristicUpdates>(&schedule)) {
     times = heuristic_sequence(mass_ratio, delta_e_percent, h->coefficients, h->negative_shift)
                 .times_percent;
+  } else if (const auto* e = std::get_if<ExplicitUpdates>(&schedule)) {
+    times = e->at_percent;
   }
   normalise(times, nullptr);
   return times;

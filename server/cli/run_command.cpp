@@ -25,6 +25,8 @@ std::string schedule_name(const core::UpdateSchedule& schedule) {
   } else if (const auto* f = std::get_if<core::FixedUpdates>(&schedule)) {
     std::snprintf(text, sizeof text, "every %g %% from %g %% to %g %%", f->every_percent, f->start_percent,
                   f->until_percent);
+  } else if (const auto* e = std::get_if<core::ExplicitUpdates>(&schedule)) {
+    std::snprintf(text, sizeof text, "%zu updates at given instants", e->at_percent.size());
   } else {
     return "the paper's heuristic (eqs 43-50)";
   }

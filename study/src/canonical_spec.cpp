@@ -103,6 +103,9 @@ void write(Writer& w, const UpdateSchedule& schedule) {
         } else if constexpr (std::is_same_v<S, HeuristicUpdates>) {
           write(w, s.coefficients);
           w.enumeration(s.negative_shift);
+        } else if constexpr (std::is_same_v<S, ExplicitUpdates>) {
+          w.u64(s.at_percent.size());
+          for (double t : s.at_percent) w.real(t);
         }
       },
       schedule);

@@ -26,6 +26,7 @@ struct Entry {
 constexpr int kSingle = 1;  // UpdateSchedule variant indices
 constexpr int kFixed = 2;
 constexpr int kHeuristic = 3;
+constexpr int kExplicit = 4;
 
 template <class Kind>
 constexpr int kind_index() {
@@ -168,6 +169,8 @@ std::string schedule_kind_name(int variant_index) {
       return "fixed";
     case kHeuristic:
       return "heuristic";
+    case kExplicit:
+      return "explicit";
   }
   return "?";
 }

@@ -348,5 +348,29 @@ TEST(UpdateSchedule, FixedValidation) {
       "schedule.start_percent");
 }
 
+// Explicit instants: sorted, merged within the tolerance, the bounds kept.
+TEST(UpdateSchedule, ExplicitInstantsAreSortedAndMerged) {
+  EXPECT_TRUE(update_times_percent(ExplicitUpdates{}, 0, 0).empty());
+  const std::vector<double> times =
+      update_times_percent(ExplicitUpdates{{96.0, 0.0, 70.0, 70.0 + 1e-12, 100.0, 85.5}}, 3, 0);
+  EXPECT_EQ(times, (std::vector<double>{0.0, 70.0, 85.5, 96.0, 100.0}));
+  // The heuristic's own instants, given explicitly, are the same schedule.
+  const std::vector<double> heuristic = update_times_percent(HeuristicUpdates{}, 25, 40);
+  EXPECT_EQ(update_times_percent(ExplicitUpdates{heuristic}, 0, 0), heuristic);
+}
+
+TEST(UpdateSchedule, ExplicitValidationNamesTheInstant) {
+  expect_throws_naming([] { update_times_percent(ExplicitUpdates{{50, 100.5}}, 0, 0); },
+                       "schedule.at_percent[1]");
+  expect_throws_naming([] { update_times_percent(ExplicitUpdates{{-0.1}}, 0, 0); },
+                       "schedule.at_percent[0]");
+  expect_throws_naming(
+      [] { update_times_percent(ExplicitUpdates{{50, std::nan("")}}, 0, 0); },
+      "schedule.at_percent[1]");
+  expect_throws_naming(
+      [] { update_times_percent(ExplicitUpdates{std::vector<double>(kMaxExplicitUpdates + 1, 50.0)}, 0, 0); },
+      "schedule.at_percent");
+}
+
 }  // namespace
 }  // namespace floatarm::core

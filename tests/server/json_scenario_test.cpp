@@ -111,6 +111,11 @@ TEST(JsonScenario, BadScenariosNameTheField) {
       {R"({"schedule": {"type": "single", "every_percent": 1}})", "schedule.every_percent"},
       {R"({"schedule": {"type": "heuristic", "coefficients": {"divisor": 0}}})", "schedule.coefficients.divisor"},
       {R"({"schedule": {"type": "heuristic", "coefficients": {"a9": 1}}})", "schedule.coefficients.a9"},
+      {R"({"schedule": {"type": "explicit"}})", "schedule.at_percent"},
+      {R"({"schedule": {"type": "explicit", "at_percent": [50, 101]}})", "schedule.at_percent[1]"},
+      {R"({"schedule": {"type": "explicit", "at_percent": [50, "x"]}})", "schedule.at_percent[1]"},
+      {R"({"schedule": {"type": "explicit", "at_percent": 50}})", "schedule.at_percent"},
+      {R"({"schedule": {"type": "explicit", "at_percent": [50], "every_percent": 1}})", "schedule.every_percent"},
       {R"({"eoc": {"mode": "sometimes"}})", "eoc.mode"},
       {R"({"eoc": {"gain": 2}})", "eoc.gain"},
       {R"({"ik": {"enforce_joint_limits": "yes"}})", "ik.enforce_joint_limits"},
@@ -242,7 +247,9 @@ TEST(JsonSchedule, CoefficientsAreTheNineMembersInOrder) {
 TEST(JsonSchedule, RoundTripsEverySchedule) {
   for (const core::UpdateSchedule& schedule :
        {core::UpdateSchedule{core::NoUpdates{}}, core::UpdateSchedule{core::SingleUpdate{72.5}},
-        core::UpdateSchedule{core::FixedUpdates{60, 2.5, 97.5}}, core::UpdateSchedule{core::HeuristicUpdates{}}}) {
+        core::UpdateSchedule{core::FixedUpdates{60, 2.5, 97.5}}, core::UpdateSchedule{core::HeuristicUpdates{}},
+        core::UpdateSchedule{core::ExplicitUpdates{{90.0, 70.125, 96.0}}},
+        core::UpdateSchedule{core::ExplicitUpdates{}}}) {
     const core::UpdateSchedule back = schedule_from_json(parse_json(format_json(schedule_to_json(schedule))));
     EXPECT_EQ(back.index(), schedule.index());
     EXPECT_EQ(format_json(schedule_to_json(back)), format_json(schedule_to_json(schedule)));

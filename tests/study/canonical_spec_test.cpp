@@ -82,6 +82,7 @@ TEST(CanonicalSpec, CoversEveryMemberOfCoresStructs) {
   EXPECT_EQ(member_count<core::HeuristicUpdates>(), C::heuristic_updates);
   EXPECT_EQ(member_count<core::FixedUpdates>(), C::fixed_updates);
   EXPECT_EQ(member_count<core::SingleUpdate>(), C::single_update);
+  EXPECT_EQ(member_count<core::ExplicitUpdates>(), C::explicit_updates);
   EXPECT_EQ(std::variant_size_v<core::UpdateSchedule>, C::schedule_alternatives);
 }
 
@@ -144,6 +145,10 @@ TEST(CanonicalSpec, ChangingAnyOneFieldChangesTheKey) {
       {"schedule none", [](ScenarioSpec& s) { s.schedule = core::NoUpdates{}; }},
       {"schedule single", [](ScenarioSpec& s) { s.schedule = core::SingleUpdate{}; }},
       {"schedule fixed", [](ScenarioSpec& s) { s.schedule = core::FixedUpdates{}; }},
+      {"schedule explicit, none", [](ScenarioSpec& s) { s.schedule = core::ExplicitUpdates{}; }},
+      {"schedule explicit", [](ScenarioSpec& s) { s.schedule = core::ExplicitUpdates{{80.0}}; }},
+      {"schedule explicit, two",
+       [](ScenarioSpec& s) { s.schedule = core::ExplicitUpdates{{80.0, 90.0}}; }},
       {"schedule fixed until",
        [](ScenarioSpec& s) {
          s.schedule = core::FixedUpdates{80, 2.5, 97.5};

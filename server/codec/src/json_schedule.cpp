@@ -38,7 +38,7 @@ core::UpdateSchedule schedule_from_json(const Json& value) {
   const core::UpdateSchedule type = read_enum<core::UpdateSchedule>(
       reader.require("type"), "type",
       {{"none", core::NoUpdates{}}, {"single", core::SingleUpdate{}}, {"fixed", core::FixedUpdates{}},
-       {"heuristic", core::HeuristicUpdates{}}});
+       {"heuristic", core::HeuristicUpdates{}}, {"explicit", core::ExplicitUpdates{}}});
   core::UpdateSchedule schedule = type;
   std::visit(
       [&](auto& s) {
@@ -56,6 +56,9 @@ core::UpdateSchedule schedule_from_json(const Json& value) {
           if (const Json* shift = reader.get("negative_shift")) {
             s.negative_shift = negative_shift_from_json(*shift, "negative_shift");
           }
+        } else if constexpr (std::is_same_v<S, core::ExplicitUpdates>) {
+          const core::VecX at = read_vector(reader.require("at_percent"), reader.path_of("at_percent"));
+          s.at_percent.assign(at.data(), at.data() + at.size());
         }
       },
       schedule);
@@ -77,6 +80,8 @@ Json schedule_to_json(const core::UpdateSchedule& schedule) {
                       {"start_percent", s.start_percent},
                       {"every_percent", s.every_percent},
                       {"until_percent", s.until_percent}};
+        } else if constexpr (std::is_same_v<S, core::ExplicitUpdates>) {
+          return Json{{"type", "explicit"}, {"at_percent", s.at_percent}};
         } else {
           return Json{{"type", "heuristic"},
                       {"coefficients", coefficients_to_json(s.coefficients)},

@@ -3,6 +3,7 @@
 // they produce, in percent of the movement time (0 % = start, 100 % = end).
 // docs/update-schedule.md states every formula, unit and edge case.
 
+#include <cstddef>
 #include <string>
 #include <variant>
 #include <vector>
@@ -47,7 +48,18 @@ struct HeuristicUpdates {
   NegativeShift negative_shift = NegativeShift::Stretch;
 };
 
-using UpdateSchedule = std::variant<NoUpdates, SingleUpdate, FixedUpdates, HeuristicUpdates>;
+// Updates at the instants given, in any order (sorted and merged like every
+// schedule's). The bound on what any schedule can reach optimises these
+// (study/schedule_bound.hpp). At most kMaxExplicitUpdates instants.
+struct ExplicitUpdates {
+  std::vector<double> at_percent;  // each in [0, 100]
+};
+
+inline constexpr std::size_t kMaxExplicitUpdates = 10000;
+
+// New kinds go at the end: the variant's index is part of cached specs' keys.
+using UpdateSchedule =
+    std::variant<NoUpdates, SingleUpdate, FixedUpdates, HeuristicUpdates, ExplicitUpdates>;
 
 // Everything the heuristic computes for one (R_M, Δe), for reports and the paper's
 // Fig. 14 (T_u vs R_M), Fig. 15 (k_T vs Δe) and Fig. 16 (sequence vs reference k).

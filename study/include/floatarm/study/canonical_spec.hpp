@@ -53,7 +53,8 @@ struct CanonicalCoverage {
   static constexpr std::size_t heuristic_updates = 2;
   static constexpr std::size_t fixed_updates = 3;
   static constexpr std::size_t single_update = 1;
-  static constexpr std::size_t schedule_alternatives = 4;  // std::variant_size of UpdateSchedule
+  static constexpr std::size_t explicit_updates = 1;
+  static constexpr std::size_t schedule_alternatives = 5;  // std::variant_size of UpdateSchedule
 };
 
 }  // namespace floatarm::study
