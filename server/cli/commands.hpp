@@ -13,6 +13,7 @@ const Command& run_command();
 const Command& reproduce_command();
 const Command& sweep_command();
 const Command& study_command();
+const Command& bound_command();
 const Command& serve_command();
 const Command& worker_command();
 const Command& store_command();

@@ -20,7 +20,8 @@ namespace {
 
 const std::array kCommands = {&serve_command(),    &worker_command(),    &store_command(),
                                &run_command(),      &sweep_command(),     &study_command(),
-                               &reproduce_command(), &dynamics_command(), &simulate_command()};
+                               &bound_command(),    &reproduce_command(), &dynamics_command(),
+                               &simulate_command()};
 
 const Command* find_command(const std::string& name) {
   for (const Command* command : kCommands) {

@@ -117,6 +117,39 @@ TEST_F(Cli, StudyHelpListsTheCoefficientsAndAlgorithms) {
   }
 }
 
+// `bound`: the example's cost without running it, a tiny bound run whose
+// output holds every mass ratio, and a bad document refused naming its field.
+TEST_F(Cli, BoundShowsItsCostRunsAndNamesABadField) {
+  const CliRun cost = run({"bound", "--cost", std::string(FLOATARM_EXAMPLES_DIR) + "/studies/schedule-bound.json"});
+  EXPECT_EQ(cost.exit_code, 0) << cost.err;
+  EXPECT_NE(cost.out.find("scenario runs: at most "), std::string::npos) << cost.out;
+
+  const fs::path spec = write("bound.json", R"({
+    "grid": {"base": {"movement_time_s": 5, "servoing": {"max_servos": 0}},
+             "axes": {"mass_ratios": [3, 25], "targets": [[0, 1.5], [1, 1]]}},
+    "num_updates": [2], "fit_family": false, "maxeval": 8, "threads": 2})");
+  const CliRun ran = run({"bound", "--output-json", (dir_ / "bound-out.json").string(), spec.string()});
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  EXPECT_NE(ran.out.find("R_M = 3 (2 scenarios)"), std::string::npos) << ran.out;
+  EXPECT_NE(ran.out.find("R_M = 25 (2 scenarios)"), std::string::npos) << ran.out;
+  const Json out = parse_json(slurp(dir_ / "bound-out.json"));
+  ASSERT_EQ(out.at("scenarios").size(), 4u);
+  for (const Json& scenario : out.at("scenarios")) {
+    EXPECT_GE(scenario.at("compared").at(0).at("regret_m").get<double>(), 0.0);
+    EXPECT_FALSE(scenario.contains("family"));
+  }
+  EXPECT_EQ(out.at("spec").at("num_updates"), Json::array({2}));
+
+  const fs::path bad = write("bad.json", R"({"grid": {}, "num_updates": [2, 0]})");
+  const CliRun refused = run({"bound", bad.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("num_updates[1]"), std::string::npos) << refused.err;
+  const fs::path unknown = write("unknown.json", R"({"grid": {"axes": {"mass_ratio": [3]}}})");
+  const CliRun typo = run({"bound", unknown.string()});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("grid.axes.mass_ratio"), std::string::npos) << typo.err;
+}
+
 TEST_F(Cli, UsageErrorsExitTwoWithUsageOnStderr) {
   for (const CliRun& r :
        {run({}), run({"frobnicate"}), run({"--bogus"}), run({"dynamics", "--bogus", "x.json"}),

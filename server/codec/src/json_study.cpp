@@ -494,4 +494,8 @@ Json study_result_to_json(const study::StudyResult& r) {
   return out;
 }
 
+study::Algorithm algorithm_from_json(const Json& value, const std::string& path) {
+  return read_algorithm(value, path);
+}
+
 }  // namespace floatarm::server::codec

@@ -43,6 +43,8 @@ StudyDocument study_document_from_json(const Json& document);
 void check_evaluation_budget(const study::StudySpec& study, std::uint64_t max_points);
 Json study_document_to_json(const StudyDocument& document);
 
+// An algorithm by the table's name (optimizer_spec.hpp); the error lists them.
+study::Algorithm algorithm_from_json(const Json& value, const std::string& path);
 study::OptimizerSpec optimizer_from_json(const Json& optimizer, const std::string& path = "optimizer");
 Json optimizer_to_json(const study::OptimizerSpec& optimizer);
 study::ObjectiveSpec objective_from_json(const Json& objective, const std::string& path = "objective");
