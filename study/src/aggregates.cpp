@@ -36,6 +36,8 @@ std::string value_label(const SweepGrid& grid, std::size_t axis, std::uint64_t c
       out << ") m";
       return out.str();
     }
+    case AxisKind::Random:
+      return "random point " + std::to_string(c);
     case AxisKind::Schedule:
       return "schedules[" + std::to_string(c) + "] (" +
              schedule_kind_name(static_cast<int>((*grid.spec().axes.schedules)[c].index())) + ")";
@@ -137,6 +139,8 @@ SweepAggregates aggregate(const SweepGrid& grid, const std::vector<PointResult>&
   out.overall = aggregate_group(all);
 
   for (std::size_t k = 0; k < grid.axes().size(); ++k) {
+    // A random axis' every value is one point: its groups would only repeat the points.
+    if (grid.axes()[k].kind == AxisKind::Random) continue;
     AxisAggregate axis;
     axis.kind = grid.axes()[k].kind;
     axis.axis = grid.axes()[k].name;
@@ -149,7 +153,9 @@ SweepAggregates aggregate(const SweepGrid& grid, const std::vector<PointResult>&
     out.axes.push_back(std::move(axis));
   }
 
-  // Tables: one per slice of the non-target axes, in order of first appearance.
+  // Tables: one per slice of the non-target axes, in order of first appearance. Random
+  // targets sit on no grid, so a sweep with a random axis has none.
+  if (grid.axis_position(AxisKind::Random) >= 0) return out;
   const int target_axis = grid.axis_position(AxisKind::Target);
   std::vector<std::vector<std::uint64_t>> slice_order;
   std::map<std::vector<std::uint64_t>, std::vector<const PointResult*>> slices;

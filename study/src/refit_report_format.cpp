@@ -56,7 +56,20 @@ std::string name(Coefficient c) { return std::string(to_string(c)); }
 std::string describe_grid(const SweepSpec& sweep) {
   const SweepGrid grid(sweep);
   std::string text = std::to_string(grid.size()) + (grid.size() == 1 ? " scenario" : " scenarios") + ": mass ratios ";
-  text += grid.mass_ratios().empty() ? "(the base model's)" : describe_values(*sweep.axes.mass_ratios);
+  const RandomSampler* random = sweep.axes.random ? &*sweep.axes.random : nullptr;
+  if (random != nullptr && random->mass_ratios) {
+    text += "random in [" + fmt(random->mass_ratios->from, "%g") + ", " + fmt(random->mass_ratios->to, "%g") +
+            (random->mass_ratios->log ? "] (log-uniform)" : "]");
+  } else {
+    text += grid.mass_ratios().empty() ? "(the base model's)" : describe_values(*sweep.axes.mass_ratios);
+  }
+  if (random != nullptr) {
+    text += " × " + std::to_string(random->count) + " random points (seed " + std::to_string(random->seed) + ")";
+    if (random->targets) text += ", targets at " + fmt(grid.random()->r_min_m(), "%.3g") + " m <= r <= " +
+                                 fmt(grid.random()->r_max_m(), "%.3g") + " m from the first joint";
+    if (random->joint_offsets) text += ", joint offsets in [" + fmt(random->joint_offsets->from, "%g") + ", " +
+                                       fmt(random->joint_offsets->to, "%g") + "]";
+  }
   if (sweep.axes.targets) {
     if (const auto* g = std::get_if<TargetGrid>(&*sweep.axes.targets)) {
       text += " × targets x " + describe_values(g->x_m) + " m, y " + describe_values(g->y_m) + " m";

@@ -36,6 +36,10 @@ SweepGrid::SweepGrid(SweepSpec spec) : spec_(std::move(spec)) {
     targets_ = expand_targets(*axes.targets);
     axes_.push_back({AxisKind::Target, "targets", targets_.size()});
   }
+  if (axes.random) {
+    random_.emplace(*axes.random, spec_.base, "axes.random");
+    axes_.push_back({AxisKind::Random, "random", axes.random->count});
+  }
   if (axes.schedules) {
     axes_.push_back({AxisKind::Schedule, "schedules", axes.schedules->size()});
   }
@@ -93,6 +97,13 @@ SweepPoint SweepGrid::point(std::uint64_t index) const {
       case AxisKind::Target:
         p.target_m = targets_[c];
         break;
+      case AxisKind::Random: {
+        RandomDraw draw = random_->draw(c);
+        if (draw.mass_ratio) p.mass_ratio = *draw.mass_ratio;
+        if (draw.target_m) p.target_m = *draw.target_m;
+        p.joint_offsets = std::move(draw.joint_offsets);
+        break;
+      }
       case AxisKind::Schedule:
         p.schedule_index = static_cast<int>(c);
         break;
@@ -106,8 +117,16 @@ SweepPoint SweepGrid::point(std::uint64_t index) const {
 
 core::ScenarioSpec SweepGrid::scenario(const SweepPoint& point) const {
   core::ScenarioSpec s = spec_.base;
-  if (!mass_ratios_.empty()) set_mass_ratio(s.model, point.mass_ratio);
+  const bool random_mass_ratio = random_ && random_->sampler().mass_ratios;
+  if (!mass_ratios_.empty() || random_mass_ratio) set_mass_ratio(s.model, point.mass_ratio);
   s.target_m = point.target_m;
+  if (!point.joint_offsets.empty() && random_) {
+    s.q0 = random_->start_configuration();
+    auto joints = s.q0.tail(static_cast<Eigen::Index>(point.joint_offsets.size()));
+    for (std::size_t j = 0; j < point.joint_offsets.size(); ++j) {
+      joints(static_cast<Eigen::Index>(j)) += point.joint_offsets[j];
+    }
+  }
   if (point.schedule_index >= 0) s.schedule = (*spec_.axes.schedules)[point.schedule_index];
   for (std::size_t i = 0; i < point.field_values.size(); ++i) {
     set_field(s, spec_.axes.fields[i].path, point.field_values[i]);

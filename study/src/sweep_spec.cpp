@@ -70,6 +70,21 @@ std::uint64_t count_targets(const Targets& targets, const core::ScenarioSpec& ba
   return list.size();
 }
 
+// A random axis may not draw what another axis sets: the point would have two values.
+std::uint64_t count_random(const SweepSpec& spec) {
+  const RandomSampler& random = *spec.axes.random;
+  if (random.mass_ratios && spec.axes.mass_ratios) {
+    throw SpecError("axes.random.mass_ratios",
+                    "draws the mass ratio, so axes.mass_ratios must be absent (give one or the other)");
+  }
+  if (random.targets && spec.axes.targets) {
+    throw SpecError("axes.random.targets",
+                    "draws the target, so axes.targets must be absent (give one or the other)");
+  }
+  const RandomSampling sampling(random, spec.base, "axes.random");
+  return sampling.sampler().count;
+}
+
 std::uint64_t count_schedules(const std::vector<core::UpdateSchedule>& schedules) {
   if (schedules.empty()) throw SpecError("axes.schedules", "must not be empty");
   for (std::size_t i = 0; i < schedules.size(); ++i)
@@ -126,6 +141,7 @@ std::uint64_t point_count(const SweepSpec& spec) {
     lengths.emplace_back("mass_ratios", count_mass_ratios(*spec.axes.mass_ratios));
   if (spec.axes.targets)
     lengths.emplace_back("targets", count_targets(*spec.axes.targets, spec.base));
+  if (spec.axes.random) lengths.emplace_back("random", count_random(spec));
   if (spec.axes.schedules) lengths.emplace_back("schedules", count_schedules(*spec.axes.schedules));
   std::set<std::string> paths;
   for (std::size_t i = 0; i < spec.axes.fields.size(); ++i) {

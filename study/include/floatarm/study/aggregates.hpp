@@ -71,8 +71,8 @@ struct TargetTable {
 
 struct SweepAggregates {
   GroupAggregate overall;
-  std::vector<AxisAggregate> axes;  // one per grid axis
-  std::vector<TargetTable> tables;  // in order of first appearance of the slice
+  std::vector<AxisAggregate> axes;  // one per grid axis but a random one (one point per value)
+  std::vector<TargetTable> tables;  // in order of first appearance of the slice; none with a random axis
 };
 
 // Any subset of the grid's points, in any order (a cancelled sweep aggregates what it has).

@@ -3,6 +3,8 @@
 // JSON codec maps 1:1 onto it (docs/study.md). Axes, in their expansion order:
 //   mass_ratios  R_M = M_B / Σ m_link; sets the base mass and scales its inertia
 //   targets      a grid of x × y (m) or a list of points
+//   random       `count` seeded random points: mass ratio, target, joint offsets
+//                (random_sampler.hpp); it may not draw what another axis sets
 //   schedules    a list of update schedules (replaces base.schedule)
 //   fields       any numeric scenario field by its path (field_registry.hpp)
 // Product (default): every combination, the last axis varying fastest. Zip:
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "floatarm/core/scenario.hpp"
+#include "floatarm/study/random_sampler.hpp"
 #include "floatarm/study/values.hpp"
 
 namespace floatarm::study {
@@ -41,6 +44,7 @@ enum class Combination { Product, Zip };
 struct SweepAxes {
   std::optional<Values> mass_ratios;                           // absent: the base model's own
   std::optional<Targets> targets;                              // absent: base.target_m
+  std::optional<RandomSampler> random;                         // absent: no random points
   std::optional<std::vector<core::UpdateSchedule>> schedules;  // absent: base.schedule
   std::vector<FieldAxis> fields;                               // applied in order, after the others
 };
@@ -57,6 +61,7 @@ struct SweepSpec {
 // Validates the spec (base scenario, axes, combination, the point limit) and
 // returns the number of points without expanding them. Throws SpecError naming
 // the field path: `axes.mass_ratios.step`, `axes.fields[1].path`, `base.movement_time_s`,
+// `axes.random.mass_ratios.from`,
 // and `axes` for "... N points exceed the limit of M" (kind OverLimit).
 std::uint64_t point_count(const SweepSpec& spec);
 
