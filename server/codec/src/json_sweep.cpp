@@ -67,11 +67,97 @@ Json targets_to_json(const study::Targets& targets) {
   return out;
 }
 
+study::RandomRange random_range_from_json(const Json& value, const std::string& path) {
+  study::RandomRange range;
+  ObjectReader reader(value, path);
+  range.from = read_number(reader.require("from"), reader.path_of("from"));
+  range.to = read_number(reader.require("to"), reader.path_of("to"));
+  if (const Json* log = reader.get("log")) {
+    if (!log->is_boolean()) throw core::SpecError(reader.path_of("log"), "must be true or false");
+    range.log = log->get<bool>();
+  }
+  reader.finish();
+  return range;
+}
+
+Json random_range_to_json(const study::RandomRange& range) {
+  Json out = Json::object();
+  out["from"] = range.from;
+  out["to"] = range.to;
+  out["log"] = range.log;
+  return out;
+}
+
+// "workspace", {"margin_fraction": ..} (the workspace with that margin) or
+// {"r_min_m": .., "r_max_m": ..}.
+study::RandomTargets random_targets_from_json(const Json& value, const std::string& path) {
+  constexpr const char* kForms =
+      "must be \"workspace\", {\"margin_fraction\"} or {\"r_min_m\", \"r_max_m\"}";
+  if (value.is_string()) {
+    if (value.get<std::string>() != "workspace") throw core::SpecError(path, kForms);
+    return study::WorkspaceTargets{};
+  }
+  if (!value.is_object()) throw core::SpecError(path, kForms);
+  ObjectReader reader(value, path);
+  if (reader.has("margin_fraction")) {
+    study::WorkspaceTargets workspace;
+    reader.read_number("margin_fraction", workspace.margin_fraction);
+    reader.forbid("r_min_m", "goes with r_max_m, not with margin_fraction");
+    reader.forbid("r_max_m", "goes with r_min_m, not with margin_fraction");
+    reader.finish();
+    return workspace;
+  }
+  study::ShellTargets shell;
+  shell.r_min_m = read_number(reader.require("r_min_m"), reader.path_of("r_min_m"));
+  shell.r_max_m = read_number(reader.require("r_max_m"), reader.path_of("r_max_m"));
+  reader.finish();
+  return shell;
+}
+
+Json random_targets_to_json(const study::RandomTargets& targets) {
+  Json out = Json::object();
+  if (const auto* workspace = std::get_if<study::WorkspaceTargets>(&targets)) {
+    out["margin_fraction"] = workspace->margin_fraction;
+    return out;
+  }
+  const auto& shell = std::get<study::ShellTargets>(targets);
+  out["r_min_m"] = shell.r_min_m;
+  out["r_max_m"] = shell.r_max_m;
+  return out;
+}
+
+study::RandomSampler random_from_json(const Json& value, const std::string& path) {
+  study::RandomSampler random;
+  ObjectReader reader(value, path);
+  random.count = read_unsigned(reader.require("count"), reader.path_of("count"));
+  if (const Json* seed = reader.get("seed")) random.seed = read_unsigned(*seed, reader.path_of("seed"));
+  if (const Json* m = reader.get("mass_ratios")) {
+    random.mass_ratios = random_range_from_json(*m, reader.path_of("mass_ratios"));
+  }
+  if (const Json* t = reader.get("targets")) random.targets = random_targets_from_json(*t, reader.path_of("targets"));
+  if (const Json* q = reader.get("joint_offsets")) {
+    random.joint_offsets = random_range_from_json(*q, reader.path_of("joint_offsets"));
+  }
+  reader.finish();
+  return random;
+}
+
+Json random_to_json(const study::RandomSampler& random) {
+  Json out = Json::object();
+  out["count"] = random.count;
+  out["seed"] = random.seed;
+  if (random.mass_ratios) out["mass_ratios"] = random_range_to_json(*random.mass_ratios);
+  if (random.targets) out["targets"] = random_targets_to_json(*random.targets);
+  if (random.joint_offsets) out["joint_offsets"] = random_range_to_json(*random.joint_offsets);
+  return out;
+}
+
 study::SweepAxes axes_from_json(const Json& value, const std::string& path) {
   study::SweepAxes axes;
   ObjectReader reader(value, path);
   if (const Json* m = reader.get("mass_ratios")) axes.mass_ratios = values_from_json(*m, reader.path_of("mass_ratios"));
   if (const Json* t = reader.get("targets")) axes.targets = targets_from_json(*t, reader.path_of("targets"));
+  if (const Json* r = reader.get("random")) axes.random = random_from_json(*r, reader.path_of("random"));
   if (const Json* s = reader.get("schedules")) {
     const std::string at = reader.path_of("schedules");
     const Json& array = read_array(*s, at);
@@ -107,6 +193,7 @@ Json axes_to_json(const study::SweepAxes& axes) {
   Json out = Json::object();
   if (axes.mass_ratios) out["mass_ratios"] = values_to_json(*axes.mass_ratios);
   if (axes.targets) out["targets"] = targets_to_json(*axes.targets);
+  if (axes.random) out["random"] = random_to_json(*axes.random);
   if (axes.schedules) {
     Json schedules = Json::array();
     for (const core::UpdateSchedule& s : *axes.schedules) schedules.push_back(schedule_to_json(s));

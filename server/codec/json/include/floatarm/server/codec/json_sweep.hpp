@@ -1,9 +1,13 @@
 #pragma once
 // JSON <-> study::SweepSpec (docs/sweep-format.md):
 //   {"base": <scenario>, "axes": {"mass_ratios": <values>, "targets": <targets>,
-//    "schedules": [<schedule>...], "fields": [{"path": .., "values": <values>}]},
+//    "random": <random>, "schedules": [<schedule>...],
+//    "fields": [{"path": .., "values": <values>}]},
 //    "combination": "product" | "zip", "max_points": N}
 // <values>: [v, ...] | {"from", "to", "step"} | {"from", "to", "count", "log"}.
+// <random>: {"count": N, "seed": S, "mass_ratios": {"from", "to", "log"},
+//   "targets": "workspace" | {"margin_fraction"} | {"r_min_m", "r_max_m"},
+//   "joint_offsets": {"from", "to"}} (study/random_sampler.hpp).
 // Unknown fields are rejected; every error is a core::SpecError naming the
 // full field path (`axes.mass_ratios.step: must be > 0`). Decoding validates
 // the sweep (study::point_count), so an oversized sweep is refused here.
