@@ -29,8 +29,13 @@ std::string summary_text(const study::ScheduleBoundSpec& spec, const study::Sche
                 static_cast<unsigned long long>(r.runs), r.wall_time_s, r.cancelled ? " (cancelled)" : "");
   out << line;
   for (const study::MassRatioBound& m : r.by_mass_ratio) {
-    std::snprintf(line, sizeof line, "R_M = %g (%llu scenarios): first-movement error, mean, cm\n", m.mass_ratio,
-                  static_cast<unsigned long long>(m.scenarios));
+    if (m.mass_ratio_low < m.mass_ratio_high) {
+      std::snprintf(line, sizeof line, "R_M %.3g-%.3g (%llu scenarios): first-movement error, mean, cm\n",
+                    m.mass_ratio_low, m.mass_ratio_high, static_cast<unsigned long long>(m.scenarios));
+    } else {
+      std::snprintf(line, sizeof line, "R_M = %g (%llu scenarios): first-movement error, mean, cm\n", m.mass_ratio,
+                    static_cast<unsigned long long>(m.scenarios));
+    }
     out << line;
     std::snprintf(line, sizeof line, "  no update %24.3f\n", 100 * m.mean_no_update_error_m);
     out << line;

@@ -205,14 +205,25 @@ std::string sensitivity_text(const study::StudyResult& r) {
   return out.str();
 }
 
+// "R_M = 25", or "R_M 3.1-8.7" (3 digits) for a band of random mass ratios (mass_ratio_groups.hpp).
+std::string mass_ratio_label(double mass_ratio, double low, double high) {
+  if (low < high) {
+    char text[64];
+    std::snprintf(text, sizeof text, "R_M %.3g-%.3g", low, high);
+    return text;
+  }
+  return "R_M = " + codec::format_number(mass_ratio);
+}
+
 // The changes from the paper's to the fitted coefficients, each with its
 // 95 % paired bootstrap interval and what it allows one to say.
 std::string changes_text(const char* grid, const std::vector<study::ChangeEstimate>& changes) {
   std::ostringstream out;
   for (const study::ChangeEstimate& c : changes) {
     char line[256];
-    const std::string where = c.mass_ratio ? "R_M = " + codec::format_number(*c.mass_ratio) : std::string("all");
-    std::snprintf(line, sizeof line, "  %-10s %-10s %8.2f -> %8.2f cm: %+7.2f cm [%+.2f, %+.2f] %s (%llu scenarios)\n",
+    const std::string where =
+        c.mass_ratio ? mass_ratio_label(*c.mass_ratio, c.mass_ratio_low, c.mass_ratio_high) : std::string("all");
+    std::snprintf(line, sizeof line, "  %-10s %-14s %8.2f -> %8.2f cm: %+7.2f cm [%+.2f, %+.2f] %s (%llu scenarios)\n",
                   grid, where.c_str(), 100 * c.paper, 100 * c.fitted, 100 * c.difference, 100 * c.low, 100 * c.high,
                   study::to_string(c.verdict), static_cast<unsigned long long>(c.scenarios));
     out << line;
@@ -250,8 +261,8 @@ std::string summary_text(const study::StudyResult& r) {
     out << "leave one mass ratio out: the evaluation chosen without it, its mean first-movement error there:\n";
     for (const study::HeldOutMassRatio& f : r.cross_validation) {
       char line[256];
-      std::snprintf(line, sizeof line, "  R_M = %-6s evaluation %-5s %7.2f cm (paper %.2f cm, the best %.2f cm)\n",
-                    codec::format_number(f.mass_ratio).c_str(),
+      std::snprintf(line, sizeof line, "  %-14s evaluation %-5s %7.2f cm (paper %.2f cm, the best %.2f cm)\n",
+                    mass_ratio_label(f.mass_ratio, f.mass_ratio_low, f.mass_ratio_high).c_str(),
                     f.chosen_index ? std::to_string(*f.chosen_index).c_str() : "none", 100 * f.chosen_error_m,
                     100 * f.paper_error_m, 100 * f.best_error_m);
       out << line;

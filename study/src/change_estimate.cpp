@@ -4,6 +4,7 @@
 #include <random>
 #include <stdexcept>
 
+
 namespace floatarm::study {
 
 const char* to_string(ChangeVerdict verdict) {
@@ -54,23 +55,23 @@ ChangeEstimate estimate_change(const std::vector<double>& paper, const std::vect
 }
 
 std::vector<ChangeEstimate> estimate_changes(const std::vector<double>& paper, const std::vector<double>& fitted,
-                                             const std::vector<double>& mass_ratios, Statistic which,
+                                             const std::vector<double>& mass_ratios,
+                                             const std::vector<MassRatioGroup>& groups, Statistic which,
                                              std::uint64_t seed, unsigned resamples) {
   std::vector<ChangeEstimate> out = {estimate_change(paper, fitted, which, seed, resamples)};
-  std::vector<double> distinct = mass_ratios;
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-  if (distinct.size() < 2 || mass_ratios.size() != paper.size()) return out;
-  for (double m : distinct) {
+  if (groups.size() < 2 || mass_ratios.size() != paper.size()) return out;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
     std::vector<double> a, b;
     for (std::size_t i = 0; i < paper.size(); ++i) {
-      if (mass_ratios[i] == m) {
+      if (group_of(groups, mass_ratios[i]) == g) {
         a.push_back(paper[i]);
         b.push_back(fitted[i]);
       }
     }
     ChangeEstimate e = estimate_change(a, b, which, seed, resamples);
-    e.mass_ratio = m;
+    e.mass_ratio = groups[g].mass_ratio;
+    e.mass_ratio_low = groups[g].low;
+    e.mass_ratio_high = groups[g].high;
     out.push_back(e);
   }
   return out;

@@ -48,6 +48,8 @@ std::vector<HeldOutMassRatio> leave_one_mass_ratio_out(const std::vector<Evaluat
   for (std::size_t g = 0; g < paper.by_mass_ratio.size(); ++g) {
     HeldOutMassRatio fold;
     fold.mass_ratio = paper.by_mass_ratio[g].mass_ratio;
+    fold.mass_ratio_low = paper.by_mass_ratio[g].mass_ratio_low;
+    fold.mass_ratio_high = paper.by_mass_ratio[g].mass_ratio_high;
     fold.points = paper.by_mass_ratio[g].points;
     fold.paper_error_m = error_at(paper, g);
     fold.best_error_m = error_at(best.components, g);

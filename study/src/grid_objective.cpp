@@ -9,6 +9,7 @@
 
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/core/update_schedule.hpp"
+#include "floatarm/study/mass_ratio_groups.hpp"
 #include "floatarm/study/metrics.hpp"
 #include "floatarm/study/statistics.hpp"
 
@@ -128,19 +129,21 @@ ObjectiveValue grid_objective_value(const ObjectiveSpec& spec, const SweepGrid& 
   CfOfPoint c_f_of;
   for (const PointResult* p : all) c_f_of.emplace(p, first_movement_c_f(grid, *p));
   ObjectiveValue out = value_of_points(spec, c_f_of, all);
-  // The same metrics per mass ratio, when the grid has several (ascending).
+  // The same metrics per mass-ratio group, when the grid has several (ascending).
   std::vector<double> mass_ratios;
   for (const PointResult& p : points) mass_ratios.push_back(p.point.mass_ratio);
-  std::sort(mass_ratios.begin(), mass_ratios.end());
-  mass_ratios.erase(std::unique(mass_ratios.begin(), mass_ratios.end()), mass_ratios.end());
-  if (mass_ratios.size() < 2) return out;
-  for (double mass_ratio : mass_ratios) {
+  const auto& random = grid.spec().axes.random;
+  const std::vector<MassRatioGroup> groups = mass_ratio_groups(mass_ratios, random && random->mass_ratios);
+  if (groups.size() < 2) return out;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
     std::vector<const PointResult*> group;
     for (const PointResult& p : points) {
-      if (p.point.mass_ratio == mass_ratio) group.push_back(&p);
+      if (group_of(groups, p.point.mass_ratio) == g) group.push_back(&p);
     }
     MassRatioMetrics m;
-    m.mass_ratio = mass_ratio;
+    m.mass_ratio = groups[g].mass_ratio;
+    m.mass_ratio_low = groups[g].low;
+    m.mass_ratio_high = groups[g].high;
     m.points = group.size();
     try {
       const ObjectiveComponents c = value_of_points(spec, c_f_of, group).components;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
-#include <map>
 #include <mutex>
 #include <set>
 #include <span>
@@ -16,6 +15,7 @@
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/coefficients.hpp"
 #include "floatarm/study/grid_objective.hpp"
+#include "floatarm/study/mass_ratio_groups.hpp"
 #include "floatarm/study/optimizer.hpp"
 #include "floatarm/study/sweep_grid.hpp"
 #include "floatarm/study/sweep_runner.hpp"
@@ -262,17 +262,27 @@ double mean(const std::vector<double>& values) {
 }
 
 std::vector<MassRatioBound> summarise(const ScheduleBoundSpec& spec, const std::vector<ScenarioBound>& scenarios) {
-  std::map<double, std::vector<const ScenarioBound*>> groups;
+  std::vector<const ScenarioBound*> ran;
+  std::vector<double> mass_ratios;
   for (const ScenarioBound& s : scenarios) {
-    if (s.error.empty() && s.compared.size() == spec.compare.size()) groups[s.mass_ratio].push_back(&s);
+    if (!s.error.empty() || s.compared.size() != spec.compare.size()) continue;
+    ran.push_back(&s);
+    mass_ratios.push_back(s.mass_ratio);
   }
+  const auto& random = spec.grid.axes.random;
+  const std::vector<MassRatioGroup> bands = mass_ratio_groups(mass_ratios, random && random->mass_ratios);
+  std::vector<std::vector<const ScenarioBound*>> groups(bands.size());
+  for (const ScenarioBound* s : ran) groups[group_of(bands, s->mass_ratio)].push_back(s);
   std::vector<int> asked(spec.num_updates.begin(), spec.num_updates.end());
   std::sort(asked.begin(), asked.end());
   asked.erase(std::unique(asked.begin(), asked.end()), asked.end());
   std::vector<MassRatioBound> out;
-  for (const auto& [mass_ratio, group] : groups) {
+  for (std::size_t g = 0; g < bands.size(); ++g) {
+    const std::vector<const ScenarioBound*>& group = groups[g];
     MassRatioBound m;
-    m.mass_ratio = mass_ratio;
+    m.mass_ratio = bands[g].mass_ratio;
+    m.mass_ratio_low = bands[g].low;
+    m.mass_ratio_high = bands[g].high;
     m.scenarios = group.size();
     m.num_updates = asked;
     for (int n : asked) {

@@ -81,7 +81,8 @@ TEST(ChangeEstimate, EachMassRatioGetsItsOwnInterval) {
     fitted.push_back(paper.back() + (i < 10 ? -0.05 : 0.05));
     mass_ratios.push_back(i < 10 ? 3.0 : 25.0);
   }
-  const std::vector<ChangeEstimate> c = estimate_changes(paper, fitted, mass_ratios, Statistic::Mean, 1);
+  const std::vector<ChangeEstimate> c = estimate_changes(
+      paper, fitted, mass_ratios, mass_ratio_groups(mass_ratios, false), Statistic::Mean, 1);
   ASSERT_EQ(c.size(), 3u);
   EXPECT_FALSE(c[0].mass_ratio.has_value());
   EXPECT_NEAR(c[0].difference, 0.0, 1e-15);
@@ -89,7 +90,8 @@ TEST(ChangeEstimate, EachMassRatioGetsItsOwnInterval) {
   EXPECT_EQ(c[1].verdict, ChangeVerdict::Better);
   EXPECT_EQ(c[2].mass_ratio, 25.0);
   EXPECT_EQ(c[2].verdict, ChangeVerdict::Worse);
-  EXPECT_EQ(estimate_changes(paper, fitted, std::vector<double>(20, 3.0), Statistic::Mean, 1).size(), 1u);
+  const std::vector<double> one(20, 3.0);
+  EXPECT_EQ(estimate_changes(paper, fitted, one, mass_ratio_groups(one, false), Statistic::Mean, 1).size(), 1u);
 }
 
 TEST(ChangeEstimate, UnpairedErrorsAreRefused) {

@@ -136,6 +136,7 @@ Json schedule_bound_result_to_json(const study::ScheduleBoundResult& result) {
                           {"mean_relative_regret", c.mean_relative_regret}});
     }
     Json row = {{"mass_ratio", m.mass_ratio},
+                {"mass_ratio_range", Json::array({m.mass_ratio_low, m.mass_ratio_high})},
                 {"scenarios", m.scenarios},
                 {"num_updates", m.num_updates},
                 {"mean_best_error_m", m.mean_best_error_m},

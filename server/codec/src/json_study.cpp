@@ -359,7 +359,10 @@ Json objective_components_to_json(const study::ObjectiveComponents& c) {
   components["reached_points"] = c.reached_points;
   Json groups = Json::array();
   for (const study::MassRatioMetrics& g : c.by_mass_ratio) {
-    Json group = {{"mass_ratio", g.mass_ratio}, {"points", g.points}};
+    Json group = {{"mass_ratio", g.mass_ratio},
+                  {"mass_ratio_low", g.mass_ratio_low},
+                  {"mass_ratio_high", g.mass_ratio_high},
+                  {"points", g.points}};
     for (std::size_t i = 0; i < study::kMetricTable.size() && i < g.metrics.size(); ++i) {
       group[std::string(study::kMetricTable[i].name)] = number_or_null(g.metrics[i]);
     }
@@ -390,6 +393,9 @@ study::ObjectiveComponents objective_components_from_json(const Json& components
       if (!group.is_object()) continue;
       study::MassRatioMetrics g;
       g.mass_ratio = group.value("mass_ratio", std::numeric_limits<double>::quiet_NaN());
+      // Stored before groups had ranges: one R_M each.
+      g.mass_ratio_low = group.value("mass_ratio_low", g.mass_ratio);
+      g.mass_ratio_high = group.value("mass_ratio_high", g.mass_ratio);
       g.points = group.value("points", std::uint64_t{0});
       for (const study::MetricInfo& m : study::kMetricTable) {
         const auto it = group.find(m.name);
@@ -459,6 +465,8 @@ Json study_result_to_json(const study::StudyResult& r) {
     Json list = Json::array();
     for (const study::ChangeEstimate& c : changes) {
       list.push_back({{"mass_ratio", c.mass_ratio ? Json(*c.mass_ratio) : Json(nullptr)},
+                      {"mass_ratio_range", c.mass_ratio ? Json::array({c.mass_ratio_low, c.mass_ratio_high})
+                                                        : Json(nullptr)},
                       {"scenarios", c.scenarios},
                       {"paper_m", number_or_null(c.paper)},
                       {"fitted_m", number_or_null(c.fitted)},
@@ -473,6 +481,7 @@ Json study_result_to_json(const study::StudyResult& r) {
   Json folds = Json::array();
   for (const study::HeldOutMassRatio& f : r.cross_validation) {
     folds.push_back({{"mass_ratio", f.mass_ratio},
+                     {"mass_ratio_range", Json::array({f.mass_ratio_low, f.mass_ratio_high})},
                      {"points", f.points},
                      {"chosen_index", f.chosen_index ? Json(*f.chosen_index) : Json(nullptr)},
                      {"chosen_error_m", number_or_null(f.chosen_error_m)},

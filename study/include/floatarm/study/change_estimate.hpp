@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "floatarm/study/mass_ratio_groups.hpp"
 #include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
@@ -22,7 +23,9 @@ enum class ChangeVerdict { Better, Worse, NoDifferenceShown, TooFewScenarios };
 inline constexpr std::size_t kMinChangeScenarios = 10;
 
 struct ChangeEstimate {
-  std::optional<double> mass_ratio;  // none: every scenario of the grid
+  std::optional<double> mass_ratio;  // none: every scenario of the grid (mass_ratio_groups.hpp)
+  double mass_ratio_low = 0.0;       // the group's R_M range (a band of random R_M; else = mass_ratio)
+  double mass_ratio_high = 0.0;
   std::uint64_t scenarios = 0;
   double paper = 0.0;       // the statistic of the paper's errors, m
   double fitted = 0.0;      // of the fitted ones, m
@@ -42,10 +45,12 @@ inline constexpr unsigned kChangeResamples = 2000;
 ChangeEstimate estimate_change(const std::vector<double>& paper, const std::vector<double>& fitted,
                                Statistic statistic, std::uint64_t seed, unsigned resamples = kChangeResamples);
 
-// The whole grid, then each mass ratio (ascending) when there are several;
-// `mass_ratios` holds each scenario's.
+// The whole grid, then each of `groups` (mass_ratio_groups.hpp: each R_M of a
+// grid's axis, or bands of random ones; the grid objective's by_mass_ratio)
+// when there are several; `mass_ratios` holds each scenario's.
 std::vector<ChangeEstimate> estimate_changes(const std::vector<double>& paper, const std::vector<double>& fitted,
-                                             const std::vector<double>& mass_ratios, Statistic statistic,
+                                             const std::vector<double>& mass_ratios,
+                                             const std::vector<MassRatioGroup>& groups, Statistic statistic,
                                              std::uint64_t seed, unsigned resamples = kChangeResamples);
 
 }  // namespace floatarm::study

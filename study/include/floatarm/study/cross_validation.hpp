@@ -20,7 +20,9 @@
 namespace floatarm::study {
 
 struct HeldOutMassRatio {
-  double mass_ratio = 0.0;
+  double mass_ratio = 0.0;  // the held-out group's (mass_ratio_groups.hpp: a band of random R_M)
+  double mass_ratio_low = 0.0;
+  double mass_ratio_high = 0.0;
   std::uint64_t points = 0;
   std::optional<std::uint64_t> chosen_index;  // the evaluation chosen without m
   double chosen_error_m = 0.0;   // its mean first-movement error at m

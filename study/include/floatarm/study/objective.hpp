@@ -19,10 +19,14 @@ namespace floatarm::study {
 // leaves the ones it has no use for at their defaults. The error statistics
 // are over every point's e_i (grid_objective.hpp: a failed point counts with
 // the penalty); the means over the points that ran.
-// The metrics of the points of one mass ratio, in kMetricTable's order
-// (metrics.hpp); NaN where every point of it failed.
+// The metrics of the points of one mass-ratio group (mass_ratio_groups.hpp: an
+// R_M of the grid's axis, or a band of random ones from mass_ratio_low to
+// mass_ratio_high), in kMetricTable's order (metrics.hpp); NaN where every
+// point of it failed.
 struct MassRatioMetrics {
   double mass_ratio = 0.0;
+  double mass_ratio_low = 0.0;
+  double mass_ratio_high = 0.0;
   std::uint64_t points = 0;
   std::vector<double> metrics;
 };

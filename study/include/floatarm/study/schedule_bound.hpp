@@ -86,7 +86,8 @@ struct ScenarioBound {
   std::string error;  // the scenario could not be run (then nothing else is filled)
 };
 
-// Means over the scenarios of one R_M (ascending); one entry per grid when it has one R_M.
+// Means over the scenarios of one mass-ratio group (ascending; mass_ratio_groups.hpp:
+// an R_M of the grid, or a band of random ones).
 struct ComparedSummary {
   std::string name;
   double mean_error_m = 0.0;
@@ -97,7 +98,9 @@ struct ComparedSummary {
 };
 
 struct MassRatioBound {
-  double mass_ratio = 0.0;
+  double mass_ratio = 0.0;  // the R_M, or a band's median
+  double mass_ratio_low = 0.0;
+  double mass_ratio_high = 0.0;
   std::uint64_t scenarios = 0;
   std::vector<int> num_updates;               // the asked n
   std::vector<double> mean_best_error_m;      // per n
