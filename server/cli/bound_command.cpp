@@ -30,13 +30,17 @@ std::string summary_text(const study::ScheduleBoundSpec& spec, const study::Sche
   out << line;
   for (const study::MassRatioBound& m : r.by_mass_ratio) {
     if (m.mass_ratio_low < m.mass_ratio_high) {
-      std::snprintf(line, sizeof line, "R_M %.3g-%.3g (%llu scenarios): first-movement error, mean, cm\n",
-                    m.mass_ratio_low, m.mass_ratio_high, static_cast<unsigned long long>(m.scenarios));
+      std::snprintf(line, sizeof line, "R_M %.3g-%.3g (%llu scenarios, %llu left out)",
+                    m.mass_ratio_low, m.mass_ratio_high, static_cast<unsigned long long>(m.scenarios),
+                    static_cast<unsigned long long>(m.excluded_scenarios));
     } else {
-      std::snprintf(line, sizeof line, "R_M = %g (%llu scenarios): first-movement error, mean, cm\n", m.mass_ratio,
-                    static_cast<unsigned long long>(m.scenarios));
+      std::snprintf(line, sizeof line, "R_M = %g (%llu scenarios, %llu left out)", m.mass_ratio,
+                    static_cast<unsigned long long>(m.scenarios), static_cast<unsigned long long>(m.excluded_scenarios));
     }
-    out << line;
+    out << line << ": first-movement error, mean, cm\n";
+    if (m.excluded_scenarios > 0) {
+      out << "  (left out: a set's first movement ended early there, its error a penalty)\n";
+    }
     std::snprintf(line, sizeof line, "  no update %24.3f\n", 100 * m.mean_no_update_error_m);
     out << line;
     for (std::size_t i = 0; i < m.num_updates.size(); ++i) {

@@ -35,6 +35,7 @@ const double kFailedErrorM = ObjectiveSpec{}.failed_point_error_m;
 
 struct FirstMovement {
   double error_m = kFailedErrorM;
+  bool completed = false;  // the movement ran to its end with a finite error
   std::vector<double> instants_percent;  // the updates performed, % of its duration
 };
 
@@ -56,7 +57,10 @@ FirstMovement run_first(core::ScenarioSpec spec, core::UpdateSchedule schedule, 
   }
   if (r.movements.empty()) return out;
   const core::MovementResult& m = r.movements.front();
-  if (m.completed && std::isfinite(m.error_m)) out.error_m = m.error_m;
+  if (m.completed && std::isfinite(m.error_m)) {
+    out.error_m = m.error_m;
+    out.completed = true;
+  }
   for (double t : m.update_times_s) {
     // The instant of a performed update, as a percentage the controller maps back to
     // the same control tick (ik_updating_controller.cpp rounds up to a tick).
@@ -96,10 +100,15 @@ class InstantsProblem final : public Problem {
   const CancellationToken* cancel_;
 };
 
-// The nine coefficients fitted to one scenario.
+// The nine coefficients fitted to one scenario, with at most `most_updates`
+// updates: left free, the family reaches a small error with hundreds of
+// updates (a divisor of 60 and a tiny c_f), which says nothing about the
+// formula at the update counts it is used with. More updates than that are
+// refused with a penalty that grows with the excess, to lead the search back.
 class FamilyProblem final : public Problem {
  public:
-  FamilyProblem(const core::ScenarioSpec& spec, const CancellationToken* cancel) : spec_(spec), cancel_(cancel) {}
+  FamilyProblem(const core::ScenarioSpec& spec, const CancellationToken* cancel, int most_updates)
+      : spec_(spec), cancel_(cancel), most_updates_(most_updates) {}
   double evaluate(const std::vector<double>& x, std::span<double>) override {
     ++evaluations;
     core::HeuristicCoefficients c;
@@ -110,6 +119,8 @@ class FamilyProblem final : public Problem {
       return kFailedErrorM;
     }
     const FirstMovement m = run_first(spec_, heuristic_with(spec_, c), cancel_);
+    const int updates = static_cast<int>(m.instants_percent.size());
+    if (updates > most_updates_) return kFailedErrorM + 0.01 * (updates - most_updates_);
     if (!best || m.error_m < best->error_m) {
       best = m;
       coefficients = c;
@@ -125,6 +136,7 @@ class FamilyProblem final : public Problem {
  private:
   const core::ScenarioSpec& spec_;
   const CancellationToken* cancel_;
+  int most_updates_;
 };
 
 StoppingCriteria budget(int maxeval) {
@@ -168,10 +180,15 @@ ScenarioBound bound_one(const ScheduleBoundSpec& spec, const SweepGrid& grid, st
     compared_runs.push_back(run_first(scenario, heuristic_with(scenario, set.coefficients), cancel));
     ++runs;
   }
-  // The family fitted to this scenario alone, from the first compared set.
+  // The family fitted to this scenario alone, from the first compared set,
+  // with no more updates than the compared set that uses the most here.
   std::optional<FirstMovement> family_run;
   if (spec.fit_family) {
-    FamilyProblem problem(scenario, cancel);
+    int most_updates = 1;
+    for (const FirstMovement& m : compared_runs) {
+      most_updates = std::max(most_updates, static_cast<int>(m.instants_percent.size()));
+    }
+    FamilyProblem problem(scenario, cancel, most_updates);
     OptimizerBox box;
     std::vector<double> start;
     for (const CoefficientInfo& info : kCoefficientTable) {
@@ -204,7 +221,7 @@ ScenarioBound bound_one(const ScheduleBoundSpec& spec, const SweepGrid& grid, st
   const double first_even = compared_runs.front().instants_percent.empty()
                                 ? 60.0
                                 : compared_runs.front().instants_percent.front();
-  FirstMovement best_so_far{out.no_update_error_m, {}};  // at most 0 updates
+  FirstMovement best_so_far{out.no_update_error_m, true, {}};  // at most 0 updates
   for (int n : counts) {
     if (cancel != nullptr && cancel->cancelled()) break;
     InstantsProblem problem(scenario, cancel);
@@ -247,6 +264,7 @@ ScenarioBound bound_one(const ScheduleBoundSpec& spec, const SweepGrid& grid, st
     c.num_updates = static_cast<int>(compared_runs[s].instants_percent.size());
     c.best_error_m = std::min(c.error_m, best_at_most(c.num_updates));
     c.regret_m = c.error_m - c.best_error_m;
+    c.completed = compared_runs[s].completed;
     out.compared.push_back(c);
   }
   if (out.family) {
@@ -262,17 +280,28 @@ double mean(const std::vector<double>& values) {
 }
 
 std::vector<MassRatioBound> summarise(const ScheduleBoundSpec& spec, const std::vector<ScenarioBound>& scenarios) {
-  std::vector<const ScenarioBound*> ran;
+  std::vector<const ScenarioBound*> ran, excluded;
   std::vector<double> mass_ratios;
   for (const ScenarioBound& s : scenarios) {
     if (!s.error.empty() || s.compared.size() != spec.compare.size()) continue;
-    ran.push_back(&s);
     mass_ratios.push_back(s.mass_ratio);
+    // Only where every set's first movement ran to its end: a penalty (the
+    // target left the workspace) would swamp the means.
+    if (!std::all_of(s.compared.begin(), s.compared.end(), [](const ComparedAtScenario& c) { return c.completed; })) {
+      excluded.push_back(&s);
+      continue;
+    }
+    ran.push_back(&s);
   }
   const auto& random = spec.grid.axes.random;
   const std::vector<MassRatioGroup> bands = mass_ratio_groups(mass_ratios, random && random->mass_ratios);
   std::vector<std::vector<const ScenarioBound*>> groups(bands.size());
   for (const ScenarioBound* s : ran) groups[group_of(bands, s->mass_ratio)].push_back(s);
+  std::vector<std::uint64_t> left_out(bands.size(), 0);
+  for (const ScenarioBound* s : excluded) {
+    const std::size_t g = group_of(bands, s->mass_ratio);
+    if (g < bands.size()) ++left_out[g];
+  }
   std::vector<int> asked(spec.num_updates.begin(), spec.num_updates.end());
   std::sort(asked.begin(), asked.end());
   asked.erase(std::unique(asked.begin(), asked.end()), asked.end());
@@ -284,6 +313,7 @@ std::vector<MassRatioBound> summarise(const ScheduleBoundSpec& spec, const std::
     m.mass_ratio_low = bands[g].low;
     m.mass_ratio_high = bands[g].high;
     m.scenarios = group.size();
+    m.excluded_scenarios = left_out[g];
     m.num_updates = asked;
     for (int n : asked) {
       std::vector<double> errors;

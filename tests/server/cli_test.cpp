@@ -130,8 +130,8 @@ TEST_F(Cli, BoundShowsItsCostRunsAndNamesABadField) {
     "num_updates": [2], "fit_family": false, "maxeval": 8, "threads": 2})");
   const CliRun ran = run({"bound", "--output-json", (dir_ / "bound-out.json").string(), spec.string()});
   ASSERT_EQ(ran.exit_code, 0) << ran.err;
-  EXPECT_NE(ran.out.find("R_M = 3 (2 scenarios)"), std::string::npos) << ran.out;
-  EXPECT_NE(ran.out.find("R_M = 25 (2 scenarios)"), std::string::npos) << ran.out;
+  EXPECT_NE(ran.out.find("R_M = 3 (2 scenarios"), std::string::npos) << ran.out;
+  EXPECT_NE(ran.out.find("R_M = 25 (2 scenarios"), std::string::npos) << ran.out;
   const Json out = parse_json(slurp(dir_ / "bound-out.json"));
   ASSERT_EQ(out.at("scenarios").size(), 4u);
   for (const Json& scenario : out.at("scenarios")) {

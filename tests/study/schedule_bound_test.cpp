@@ -121,6 +121,8 @@ TEST(ScheduleBound, BestsRegretsAndTheFamilyHoldTheirInvariantsAndReproduce) {
     fitted.coefficients = s.family->coefficients;
     EXPECT_EQ(first_movement(scenario, fitted).movements.front().error_m, s.family->error_m);
     EXPECT_LE(s.family->best_error_m, s.family->error_m);
+    EXPECT_LE(s.family->num_updates, std::max(s.compared[0].num_updates, s.compared[1].num_updates))
+        << "no more updates than the compared sets use";
   }
 
   // The per-R_M means are the means of the scenarios.
@@ -146,6 +148,23 @@ TEST(ScheduleBound, BestsRegretsAndTheFamilyHoldTheirInvariantsAndReproduce) {
     ASSERT_TRUE(m.mean_family_shape_gap_m);
     EXPECT_GE(*m.mean_family_shape_gap_m, 0.0);
   }
+}
+
+// A target outside the workspace ends every set's first movement early: the
+// scenario is listed, but left out of the means, which a penalty would swamp.
+TEST(ScheduleBound, AScenarioWhoseFirstMovementEndsEarlyIsLeftOutOfTheMeans) {
+  ScheduleBoundSpec spec = small_spec();
+  spec.grid.axes.mass_ratios = ValueList{3.0};
+  spec.grid.axes.targets = TargetList{core::Vec3(0.0, 1.0, 0.0), core::Vec3(6.0, 0.0, 0.0)};
+  spec.fit_family = false;
+  const ScheduleBoundResult result = schedule_bound(spec);
+  ASSERT_EQ(result.scenarios.size(), 2u);
+  EXPECT_TRUE(result.scenarios[0].compared[0].completed);
+  EXPECT_FALSE(result.scenarios[1].compared[0].completed);
+  ASSERT_EQ(result.by_mass_ratio.size(), 1u);
+  EXPECT_EQ(result.by_mass_ratio[0].scenarios, 1u);
+  EXPECT_EQ(result.by_mass_ratio[0].excluded_scenarios, 1u);
+  EXPECT_DOUBLE_EQ(result.by_mass_ratio[0].compared[0].mean_error_m, result.scenarios[0].compared[0].error_m);
 }
 
 TEST(ScheduleBound, BadSpecsNameTheirField) {

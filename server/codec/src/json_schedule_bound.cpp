@@ -109,7 +109,8 @@ Json schedule_bound_result_to_json(const study::ScheduleBoundResult& result) {
                           {"error_m", c.error_m},
                           {"num_updates", c.num_updates},
                           {"best_error_m", c.best_error_m},
-                          {"regret_m", c.regret_m}});
+                          {"regret_m", c.regret_m},
+                          {"completed", c.completed}});
     }
     Json row = {{"index", s.index},           {"mass_ratio", s.mass_ratio},
                 {"target_m", vec3_json(s.target_m)}, {"no_update_error_m", s.no_update_error_m},
@@ -138,6 +139,7 @@ Json schedule_bound_result_to_json(const study::ScheduleBoundResult& result) {
     Json row = {{"mass_ratio", m.mass_ratio},
                 {"mass_ratio_range", Json::array({m.mass_ratio_low, m.mass_ratio_high})},
                 {"scenarios", m.scenarios},
+                {"excluded_scenarios", m.excluded_scenarios},
                 {"num_updates", m.num_updates},
                 {"mean_best_error_m", m.mean_best_error_m},
                 {"mean_no_update_error_m", m.mean_no_update_error_m},

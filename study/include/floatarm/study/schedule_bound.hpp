@@ -7,9 +7,10 @@
 //     the scenario, its NUM_u there, and its regret, its error minus the best
 //     found with at most as many updates;
 //   - optionally the heuristic family fitted to that one scenario (the nine
-//     coefficients of eqs 43-50 optimised on it alone): the best any
-//     coefficient set could do there, an upper bound on what one set serving
-//     every scenario can reach.
+//     coefficients of eqs 43-50 optimised on it alone, with no more updates
+//     than the compared set that uses the most there): the best any
+//     coefficient set could do there at such update counts, an upper bound on
+//     what one set serving every scenario can reach.
 // Together they split a formula's regret in two: what better coefficients
 // could recover (compared set − family fit) and what the family's shape
 // cannot (family fit − free instants at the fit's NUM_u).
@@ -65,6 +66,7 @@ struct ComparedAtScenario {
   int num_updates = 0;           // its NUM_u in the first movement
   double best_error_m = 0.0;     // the free instants' best with at most num_updates
   double regret_m = 0.0;         // error_m − best_error_m, >= 0
+  bool completed = false;        // its first movement ran to its end (else error_m is the penalty)
 };
 
 struct FamilyFit {
@@ -97,11 +99,15 @@ struct ComparedSummary {
   double mean_relative_regret = 0.0;  // regret / error, 0 where the error is 0
 };
 
+// Over the scenarios where every compared set's first movement ran to its
+// end; the others (the target left the workspace: a penalty error) are counted
+// in excluded_scenarios and listed with the scenarios.
 struct MassRatioBound {
   double mass_ratio = 0.0;  // the R_M, or a band's median
   double mass_ratio_low = 0.0;
   double mass_ratio_high = 0.0;
   std::uint64_t scenarios = 0;
+  std::uint64_t excluded_scenarios = 0;
   std::vector<int> num_updates;               // the asked n
   std::vector<double> mean_best_error_m;      // per n
   double mean_no_update_error_m = 0.0;
