@@ -9,7 +9,6 @@
 #include <iostream>
 #include <thread>
 
-#include "floatarm/study/refit_report.hpp"
 #include "floatarm/study/sweep_runner.hpp"
 #include "input_output.hpp"
 
@@ -79,18 +78,9 @@ double StudyRunClock::cpu_s() const {
   return now < 0.0 || cpu_start_s_ < 0.0 ? -1.0 : now - cpu_start_s_;
 }
 
-void write_study_report(const std::string& path, const std::string& spec_path, const study::StudySpec& spec,
-                        const study::StudyResult& result, const std::vector<study::EvaluationRecord>& records,
-                        study::InMemoryEvaluationCache& cache, unsigned threads, const StudyRunClock& clock) {
-  // Counted before the report's own sweeps, which are all cache hits.
-  const std::uint64_t requested = cache.hits() + cache.misses();
-  const std::uint64_t computed = cache.misses();
-
-  study::SweepOptions options;
-  options.threads = threads;
-  options.cache = &cache;
-  const study::RefitEvaluation grids = study::evaluate_refit(spec, result, options);
-
+study::ReportProvenance report_provenance(const std::string& path, const std::string& spec_path, unsigned threads,
+                                          const StudyRunClock& clock, std::uint64_t scenarios_requested,
+                                          std::uint64_t scenarios_computed) {
   study::ReportProvenance provenance;
   provenance.command = "floatarm study --report " + path + " " + spec_path;
   provenance.date_utc = utc_now();
@@ -104,9 +94,24 @@ void write_study_report(const std::string& path, const std::string& spec_path, c
   }
   provenance.wall_time_s = clock.wall_s();
   provenance.cpu_time_s = clock.cpu_s();
-  provenance.scenarios_requested = requested;
-  provenance.scenarios_computed = computed;
+  provenance.scenarios_requested = scenarios_requested;
+  provenance.scenarios_computed = scenarios_computed;
+  return provenance;
+}
 
+void write_study_report(const std::string& path, const std::string& spec_path, const study::StudySpec& spec,
+                        const study::StudyResult& result, const std::vector<study::EvaluationRecord>& records,
+                        study::InMemoryEvaluationCache& cache, unsigned threads, const StudyRunClock& clock) {
+  // Counted before the report's own sweeps, which are all cache hits.
+  const std::uint64_t requested = cache.hits() + cache.misses();
+  const std::uint64_t computed = cache.misses();
+
+  study::SweepOptions options;
+  options.threads = threads;
+  options.cache = &cache;
+  const study::RefitEvaluation grids = study::evaluate_refit(spec, result, options);
+
+  const study::ReportProvenance provenance = report_provenance(path, spec_path, threads, clock, requested, computed);
   write_text(path == "-" ? std::nullopt : std::optional<std::string>(path),
              study::refit_report_markdown(spec, result, records, grids, provenance));
   std::cerr << "wrote " << (path == "-" ? "standard output" : path) << " (" << computed << " scenarios simulated in "
