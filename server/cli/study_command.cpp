@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -20,6 +21,7 @@
 #include "floatarm/study/study.hpp"
 #include "input_output.hpp"
 #include "progress_bar.hpp"
+#include "retune_report_writer.hpp"
 #include "study_report.hpp"
 
 namespace floatarm::server::cli {
@@ -276,14 +278,14 @@ std::string cost_text(const study::StudySpec& spec) {
 }
 
 // "BOBYQA,COBYLA,ISRES": the algorithms to compare, by the table's names.
-std::vector<study::Algorithm> algorithms_named(const std::string& list) {
+std::vector<study::Algorithm> algorithms_named(const std::string& list, const char* option = "--compare") {
   std::vector<study::Algorithm> out;
   std::size_t start = 0;
   while (start <= list.size()) {
     const std::size_t comma = list.find(',', start);
     const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto algorithm = study::algorithm_from_name(name);
-    if (!algorithm) throw UsageError("--compare: no algorithm named '" + name + "' (floatarm study --help lists them)");
+    if (!algorithm) throw UsageError(std::string(option) + ": no algorithm named '" + name + "' (floatarm study --help lists them)");
     out.push_back(*algorithm);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -324,9 +326,46 @@ Json comparison_json(const std::vector<study::AlgorithmComparison>& rows) {
   return out;
 }
 
+// A non-negative integer option's value, or `fallback` when it is absent.
+unsigned count_option(const ParsedArguments& args, const char* name, unsigned fallback, unsigned least) {
+  const auto text = args.value(name);
+  if (!text) return fallback;
+  char* end = nullptr;
+  const unsigned long value = std::strtoul(text->c_str(), &end, 10);
+  if (text->empty() || *end != '\0' || (*text)[0] == '-' || value < least || value > 100000) {
+    throw UsageError(std::string(name) + ": must be an integer in [" + std::to_string(least) + ", 100000] (got '" +
+                     *text + "')");
+  }
+  return static_cast<unsigned>(value);
+}
+
+// The retune report's budgets (study::RetuneBudgets), from the --report-* options.
+study::RetuneBudgets retune_budgets(const ParsedArguments& args) {
+  study::RetuneBudgets budgets;
+  if (const auto list = args.value("--report-compare")) budgets.algorithms = algorithms_named(*list, "--report-compare");
+  budgets.morris_trajectories = count_option(args, "--report-morris", budgets.morris_trajectories, 2);
+  budgets.bound_targets_per_mass_ratio =
+      count_option(args, "--report-bound-targets", static_cast<unsigned>(budgets.bound_targets_per_mass_ratio), 0);
+  if (args.value("--report-bound-maxeval")) {
+    budgets.bound_maxeval = static_cast<int>(count_option(args, "--report-bound-maxeval", 0, 1));
+    budgets.bound_family_maxeval = budgets.bound_maxeval + budgets.bound_maxeval / 2;  // the defaults' ratio, 40 : 60
+  }
+  return budgets;
+}
+
+constexpr const char* kRetuneBudgetOptions[] = {"--report-compare", "--report-morris", "--report-bound-targets",
+                                                "--report-bound-maxeval"};
+
 int run(const ParsedArguments& args) {
   const StudyRunClock clock;
   const codec::StudyDocument document = codec::study_document_from_json(read_json(args.positionals()[0]));
+  for (const char* option : kRetuneBudgetOptions) {
+    if (args.value(option) && (!args.value("--report") || !document.study.pareto)) {
+      throw UsageError(std::string(option) + " sets a budget of the retune report: it needs --report and a study with "
+                                             "pareto");
+    }
+  }
+  const study::RetuneBudgets budgets = retune_budgets(args);
   if (args.flag("--cost")) {
     write_text(std::nullopt, cost_text(document.study));
     return kExitOk;
@@ -386,8 +425,14 @@ int run(const ParsedArguments& args) {
   }
   write_text(std::nullopt, summary_text(result));
   if (const auto report = args.value("--report"); report && !result.cancelled) {
-    write_study_report(*report, args.positionals()[0], document.study, result, records, cache, document.threads,
-                       clock);
+    // A multi-objective study gets the retune report, any other optimised one the refit report.
+    if (document.study.pareto) {
+      write_retune_report(*report, args.positionals()[0], document.study, result, records, cache, document.threads,
+                          clock, budgets);
+    } else {
+      write_study_report(*report, args.positionals()[0], document.study, result, records, cache, document.threads,
+                         clock);
+    }
   }
   if (result.sensitivity) return result.cancelled ? kExitFailure : kExitOk;
   return result.best ? kExitOk : kExitFailure;
@@ -396,7 +441,13 @@ int run(const ParsedArguments& args) {
 constexpr OptionSpec kOptions[] = {
     {"--output-json", "FILE", "write the result (fitted vs paper coefficients, objectives) as JSON to FILE"},
     {"--output-csv", "FILE", "write one CSV row per evaluation to FILE"},
-    {"--report", "FILE", "write the refit report (markdown, docs/refit-report.md for the default study) to FILE"},
+    {"--report", "FILE",
+     "write a markdown report to FILE: the retune report for a study with pareto (and its front's drawing, "
+     "FILE's name with -front.svg), the refit report otherwise"},
+    {"--report-compare", "LIST", "the retune report's optimisers compared (default BOBYQA,COBYLA,SBPLX,DIRECT_L,ISRES)"},
+    {"--report-morris", "R", "the retune report's Morris trajectories (default 6)"},
+    {"--report-bound-targets", "N", "the retune report's schedule bound: training targets kept per mass ratio (default 3, 0 = all)"},
+    {"--report-bound-maxeval", "N", "the retune report's schedule bound: maxeval per search (default 40; the family fit 1.5 N)"},
     {"--cost", "", "print how many evaluations and scenarios the study asks for, and do not run it"},
     {"--compare", "LIST", "run the study once per algorithm of LIST (BOBYQA,COBYLA,...) and compare them"},
 };
@@ -438,10 +489,18 @@ const std::string& description() {
       "on stderr (evaluations done of maxeval, each new best), then evaluates the paper's and\n"
       "the fitted coefficients on training and validation and prints them with NLopt's\n"
       "result code. --output-csv writes every evaluation; --output-json the result;\n"
-      "--report the refit report: paper against fitted on both grids, per mass ratio, the\n"
-      "formulas of Figs. 14-16 and a reading (run from the repository root, so it can name\n"
-      "the commit). The default study's: floatarm study --report docs/refit-report.md\n"
-      "examples/studies/default-study.json\n\n" +
+      "--report writes a report (run from the repository root, so it can name the commit):\n"
+      "  - a study with pareto gets the retune report: after the study it compares the\n"
+      "    optimisers on the study reduced to one objective, evaluates every front point\n"
+      "    against the paper's on both grids, runs a Morris design and the schedule bound,\n"
+      "    and recommends coefficients (or the paper's) with the evidence; the front's\n"
+      "    drawing goes beside it (docs/retune-report.md -> docs/retune-front.svg). Its\n"
+      "    budgets: --report-compare, --report-morris, --report-bound-targets,\n"
+      "    --report-bound-maxeval. floatarm study --report docs/retune-report.md\n"
+      "    examples/studies/retune.json (about ten minutes on two cores);\n"
+      "  - any other optimised study gets the refit report: paper against fitted on both\n"
+      "    grids, per mass ratio, the formulas of Figs. 14-16 and a reading. floatarm study\n"
+      "    --report docs/refit-report.md examples/studies/default-study.json\n\n" +
       tables_help() +
       "\nExit code 0 when some evaluation succeeded, 1 when none did, 2 for bad input.";
   return text;
@@ -453,7 +512,8 @@ const Command& study_command() {
   static const Command command{
       "study",
       "fit the heuristic's coefficients with NLopt over a training sweep and validate them",
-      "study [--output-json FILE] [--output-csv FILE] [--report FILE] [--cost] [--compare LIST] <study.json>",
+      "study [--output-json FILE] [--output-csv FILE] [--report FILE [--report-compare LIST] [--report-morris R]\n"
+      "       [--report-bound-targets N] [--report-bound-maxeval N]] [--cost] [--compare LIST] <study.json>",
       description(),
       kOptions,
       1,
