@@ -63,6 +63,12 @@ std::vector<FrontCandidate> evaluate_front(const StudySpec& spec, const StudyRes
     c.coefficients = p.coefficients;
     c.knee = result.pareto->knee_index && *result.pareto->knee_index == p.index;
     if (p.index < records.size()) c.feasible = records[p.index].feasible;
+    for (std::size_t i = 0; i < p.objectives.size() && i < result.pareto->paper_point.size(); ++i) {
+      if (p.objectives[i] > result.pareto->paper_point[i]) {
+        c.worse_objective = std::string(to_string(result.pareto->objectives[i]));
+        break;
+      }
+    }
     const CoefficientValues values = detail::values_of(result.names, p.coefficients);
     try {
       c.training_changes = changes(paper_training, training.evaluate(values, never));
@@ -90,6 +96,8 @@ Recommendation recommend(const std::vector<FrontCandidate>& candidates) {
     std::string why;
     if (!c.feasible) {
       why = "infeasible";
+    } else if (!c.worse_objective.empty()) {
+      why = "worse than the paper's in " + c.worse_objective + " (training)";
     } else if (held.empty()) {
       why = c.message.empty() ? "no change estimate" : "not evaluated: " + c.message;
     } else if (held.front().verdict != ChangeVerdict::Better) {

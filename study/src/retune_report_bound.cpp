@@ -50,7 +50,12 @@ std::string verdict(const MassRatioBound& m) {
     out << "**A better formula could exist**: the paper's regret is large and coefficients fitted to each scenario "
            "recover "
         << fmt(regret > 0.0 ? 100.0 * std::min(gain, regret) / regret : 0.0, "%.0f")
-        << " % of it (one set for every scenario gets less).";
+        << " % of it (one set for every scenario gets less)";
+    if (*m.mean_family_num_updates > 2.0 * paper.mean_num_updates) {
+      out << ", though with " << fmt(*m.mean_family_num_updates, "%.1f") << " updates against "
+          << fmt(paper.mean_num_updates, "%.1f") << ": part of that gain is the number of updates, not their placement";
+    }
+    out << ".";
   } else if (large(gap, error) && gap > gain) {
     out << "**The family's shape is the limit**: fitted to each scenario it still trails free instants by more than "
            "better coefficients gain; a new schedule kind could do better, new coefficients could not.";

@@ -72,7 +72,8 @@ void recommendation_section(std::ostringstream& md, const StudySpec& spec, const
   const char* held = validation ? "validation" : "training";
   md << "## 7. Recommendation\n\n"
      << "**The rule.** Among the front's points (each feasible on the training constraints), a point qualifies when "
-        "its change against the paper's coefficients on the "
+        "it is no worse than the paper's coefficients in any of the front's objectives on training (it beats them "
+        "as the study measures, not by trading one objective for another), its change against the paper's on the "
      << held << " grid is **better** with confidence (the 95 % paired-bootstrap interval of the change of the "
      << to_string(spec.objective.statistic)
      << " error lies below zero) and no group (mass ratio) of either grid is **worse** with confidence. Of the "
@@ -102,15 +103,18 @@ void recommendation_section(std::ostringstream& md, const StudySpec& spec, const
   const core::HeuristicCoefficients coefficients = recommended_coefficients(spec, r, e);
   if (chosen != nullptr) {
     md << "**Recommended: " << evaluation_label(chosen->index) << (chosen->knee ? ", the knee" : ", a front point")
-       << ".** It beats the paper's coefficients with confidence on the " << held << " grid and worsens no mass ratio "
-                                                                                  "with confidence.\n\n";
+       << ".** It is no worse than the paper's coefficients in any objective on training, beats them with confidence "
+          "on the "
+       << held << " grid and worsens no mass ratio with confidence.\n\n";
   } else {
     md << "**Recommended: the paper's coefficients.** No front point beats them with confidence on the " << held
-       << " grid without worsening a mass ratio with confidence.";
+       << " grid without worsening a mass ratio with confidence or an objective of the front.";
     if (const FrontCandidate* n = nearest(e.candidates)) {
       const ChangeEstimate& h = *whole(validation ? n->validation_changes : n->training_changes);
+      const std::size_t i = static_cast<std::size_t>(n - e.candidates.data());
       md << " The nearest, " << evaluation_label(n->index) << ", changes the " << held << " error by "
-         << change_with_interval(h) << ": " << to_string(h.verdict) << ".";
+         << change_with_interval(h) << " (" << to_string(h.verdict) << "); the rule: "
+         << (i < e.recommendation.verdicts.size() ? e.recommendation.verdicts[i] : "–") << ".";
     }
     md << "\n\n";
   }
@@ -141,8 +145,9 @@ void recommendation_section(std::ostringstream& md, const StudySpec& spec, const
       md << "; feasible on every constraint (§2).\n";
     }
   } else {
-    std::size_t better = 0, worse_somewhere = 0;
+    std::size_t better = 0, worse_somewhere = 0, trading = 0;
     for (const FrontCandidate& c : e.candidates) {
+      trading += c.worse_objective.empty() ? 0 : 1;
       const ChangeEstimate* h = whole(validation ? c.validation_changes : c.training_changes);
       better += h && h->verdict == ChangeVerdict::Better ? 1 : 0;
       bool worse = false;
@@ -152,7 +157,8 @@ void recommendation_section(std::ostringstream& md, const StudySpec& spec, const
       worse_somewhere += worse ? 1 : 0;
     }
     md << "- Of " << e.candidates.size() << " front points, " << better << " are better with confidence on the "
-       << held << " grid, and " << worse_somewhere << " are worse with confidence at some mass ratio of either grid.\n";
+       << held << " grid, " << worse_somewhere << " are worse with confidence at some mass ratio of either grid, and "
+       << trading << " are worse than the paper's in an objective of the front on training.\n";
     if (!r.validation_changes.empty()) {
       const ChangeEstimate& k = r.validation_changes.front();
       md << "- The knee (the study's fitted point) on validation: " << change_with_interval(k) << ", " << to_string(k.verdict) << " (§4).\n";

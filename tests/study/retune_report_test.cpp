@@ -155,8 +155,10 @@ TEST(RetuneReport, TheRuleRecommendsTheLowestQualifyingFeasiblePoint) {
       candidate(2, shifted(-0.03, -0.03), shifted(-0.01, -0.01)),   // qualifies, lower: the one
       candidate(3, shifted(-0.05, -0.05), shifted(-0.01, -0.01)),   // lowest, but infeasible
       candidate(4, shifted(-0.04, -0.04), shifted(-0.01, 0.02)),    // worse at R_M = 25 on training
+      candidate(5, shifted(-0.06, -0.06), shifted(-0.01, -0.01)),   // lowest, but trades the energy for it
   };
   candidates[2].feasible = false;
+  candidates[4].worse_objective = "mean_energy_J";
   const Recommendation r = recommend(candidates);
   ASSERT_TRUE(r.candidate.has_value());
   EXPECT_EQ(*r.candidate, 1u);
@@ -164,11 +166,13 @@ TEST(RetuneReport, TheRuleRecommendsTheLowestQualifyingFeasiblePoint) {
   EXPECT_EQ(r.verdicts[1], "recommended");
   EXPECT_EQ(r.verdicts[2], "infeasible");
   EXPECT_EQ(r.verdicts[3], "worse at R_M = 25 (training)");
+  EXPECT_EQ(r.verdicts[4], "worse than the paper's in mean_energy_J (training)");
 
   // Without a validation grid the rule reads training.
   std::vector<FrontCandidate> training_only = candidates;
   for (FrontCandidate& c : training_only) c.validation_changes.clear();
   training_only[2].feasible = true;
+  training_only.pop_back();
   training_only[3] = candidate(4, shifted(0.0, 0.0), shifted(-0.02, -0.02));
   training_only[3].validation_changes.clear();
   const Recommendation t = recommend(training_only);
@@ -220,6 +224,11 @@ TEST(RetuneReport, TheFrontIsEvaluatedThroughTheStudysCacheAndTheKneeAgreesWithT
     EXPECT_EQ(c.training_changes.front().scenarios, 4u);
     // Its training change's statistic is the mean first-movement error its evaluation recorded.
     EXPECT_DOUBLE_EQ(c.training_changes.front().fitted, run.records[c.index].components.first_error_mean_m);
+    // Worse than the paper's in an objective exactly when its error or its energy is above the paper's.
+    const ParetoResult& p = *run.result.pareto;
+    const bool worse_error = run.records[c.index].components.first_error_mean_m > p.paper_point[0];
+    const bool worse_energy = run.records[c.index].components.mean_energy_J > p.paper_point[1];
+    EXPECT_EQ(c.worse_objective, worse_error ? "first_error_mean_m" : worse_energy ? "mean_energy_J" : "");
     if (!c.knee) continue;
     knee_seen = true;
     // The knee is the study's fitted point: the study's own changes, number for number.
@@ -320,6 +329,7 @@ TEST(RetuneReport, AQualifyingFrontPointIsRecommendedWithItsCoefficients) {
   c.validation_changes = estimate_changes(better.paper, better.fitted, better.mass_ratios, Statistic::Mean, 1);
   c.training_changes = c.validation_changes;
   c.feasible = true;
+  c.worse_objective.clear();
   evidence.recommendation = recommend(evidence.candidates);
   ASSERT_TRUE(evidence.recommendation.candidate.has_value());
   EXPECT_EQ(*evidence.recommendation.candidate, evidence.candidates.size() - 1);

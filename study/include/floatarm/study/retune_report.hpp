@@ -78,6 +78,9 @@ struct FrontCandidate {
   std::vector<ChangeEstimate> validation_changes;  // empty without a validation grid
   std::optional<ObjectiveComponents> validation;   // its metrics on the validation grid
   std::string message;  // why a grid could not be evaluated (then its changes are empty)
+  // The first of the front's objectives in which it is worse than the paper's
+  // coefficients on training (the metric's name), or "" when it is no worse in any.
+  std::string worse_objective;
 };
 
 // Every front point of result.pareto, in the front's order, its changes
@@ -87,12 +90,15 @@ std::vector<FrontCandidate> evaluate_front(const StudySpec& spec, const StudyRes
                                            const std::vector<EvaluationRecord>& records,
                                            const GridObjectiveOptions& options);
 
-// The rule: a candidate qualifies when it is feasible, its change on the
-// held-out grid (validation; training when there is none) is "better" (the
-// 95 % interval's upper end below zero), and no group of either grid
-// (a mass ratio, or whatever groups the changes have) is "worse". Among the
-// qualifying ones, the lowest error statistic on the held-out grid wins
-// (the earlier on a tie). None qualifying: the paper's coefficients.
+// The rule: a candidate qualifies when it is feasible, no worse than the
+// paper's coefficients in any of the front's objectives on training (so it
+// beats them as the multi-objective study measures, not by trading one
+// objective for another), its change on the held-out grid (validation;
+// training when there is none) is "better" (the 95 % interval's upper end
+// below zero), and no group of either grid (a mass ratio, or whatever groups
+// the changes have) is "worse". Among the qualifying ones, the lowest error
+// statistic on the held-out grid wins (the earlier on a tie). None
+// qualifying: the paper's coefficients.
 struct Recommendation {
   std::optional<std::size_t> candidate;  // into the candidates; none = the paper's
   std::vector<std::string> verdicts;     // per candidate: "recommended", or why not
