@@ -77,4 +77,14 @@ std::vector<ChangeEstimate> estimate_changes(const std::vector<double>& paper, c
   return out;
 }
 
+std::vector<ChangeEstimate> estimate_changes(const ObjectiveValue& paper, const ObjectiveValue& fitted,
+                                             Statistic which, std::uint64_t seed, unsigned resamples) {
+  std::vector<MassRatioGroup> groups;
+  for (const MassRatioMetrics& g : paper.components.by_mass_ratio) {
+    groups.push_back({g.mass_ratio, g.mass_ratio_low, g.mass_ratio_high});
+  }
+  return estimate_changes(paper.point_errors, fitted.point_errors, paper.point_mass_ratios, groups, which, seed,
+                          resamples);
+}
+
 }  // namespace floatarm::study

@@ -54,8 +54,7 @@ std::vector<FrontCandidate> evaluate_front(const StudySpec& spec, const StudyRes
   if (validation) paper_validation = validation->evaluate(paper, never);
 
   const auto changes = [&](const ObjectiveValue& from, const ObjectiveValue& to) {
-    return estimate_changes(from.point_errors, to.point_errors, from.point_mass_ratios, spec.objective.statistic,
-                            spec.optimizer.seed);
+    return estimate_changes(from, to, spec.objective.statistic, spec.optimizer.seed);
   };
   for (const ParetoPoint& p : result.pareto->front) {
     FrontCandidate c;

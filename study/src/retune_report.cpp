@@ -41,7 +41,11 @@ std::string metric_text(Metric metric, double value) {
 }
 
 std::string group_label(const ChangeEstimate& change) {
-  return change.mass_ratio ? "R_M = " + fmt(*change.mass_ratio, "%g") : std::string("all");
+  if (!change.mass_ratio) return "all";
+  if (change.mass_ratio_low < change.mass_ratio_high) {  // a band of random mass ratios
+    return "R_M " + fmt(change.mass_ratio_low, "%.3g") + "–" + fmt(change.mass_ratio_high, "%.3g");
+  }
+  return "R_M = " + fmt(*change.mass_ratio, "%g");
 }
 
 // Signed, with a typographic minus, in cm.

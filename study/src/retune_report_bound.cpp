@@ -101,6 +101,12 @@ void bound_section(std::ostringstream& md, const StudySpec& spec, const RetuneEv
     md << "No scenario ran.\n\n";
     return;
   }
+  std::uint64_t left_out = 0;
+  for (const MassRatioBound& m : r.by_mass_ratio) left_out += m.excluded_scenarios;
+  if (left_out > 0) {
+    md << left_out << " scenarios are left out of the means below: a set's first movement ended early there "
+       << "(the target left the workspace), so its error is the penalty.\n\n";
+  }
   md << "Mean first-movement error (cm), the best found with at most n free instants:\n\n| R_M | scenarios | no "
         "update |";
   for (int n : b.num_updates) md << " n ≤ " << n << " |";

@@ -359,12 +359,7 @@ StudyResult run_study(const std::vector<CoefficientSpec>& coefficient_specs,
           a->value.point_errors.size() != b->value.point_errors.size()) {
         return std::vector<ChangeEstimate>{};
       }
-      std::vector<MassRatioGroup> groups;
-      for (const MassRatioMetrics& g : a->value.components.by_mass_ratio) {
-        groups.push_back({g.mass_ratio, g.mass_ratio_low, g.mass_ratio_high});
-      }
-      return estimate_changes(a->value.point_errors, b->value.point_errors, a->value.point_mass_ratios, groups,
-                              goals.change_statistic, optimizer.seed);
+      return estimate_changes(a->value, b->value, goals.change_statistic, optimizer.seed);
     };
     result.training_changes = changes(result.paper_training, result.fitted_training);
     if (result.best && result.paper_training && !result.paper_training->failed && !result.sensitivity) {

@@ -131,8 +131,10 @@ FrontCandidate candidate(std::uint64_t index, const Errors& validation, const Er
   c.index = index;
   c.coefficients = {50.0 + static_cast<double>(index), 1.0};
   c.validation_changes =
-      estimate_changes(validation.paper, validation.fitted, validation.mass_ratios, Statistic::Mean, 1);
-  c.training_changes = estimate_changes(training.paper, training.fitted, training.mass_ratios, Statistic::Mean, 1);
+      estimate_changes(validation.paper, validation.fitted, validation.mass_ratios,
+                       mass_ratio_groups(validation.mass_ratios, false), Statistic::Mean, 1);
+  c.training_changes = estimate_changes(training.paper, training.fitted, training.mass_ratios,
+                                       mass_ratio_groups(training.mass_ratios, false), Statistic::Mean, 1);
   return c;
 }
 
@@ -326,7 +328,8 @@ TEST(RetuneReport, AQualifyingFrontPointIsRecommendedWithItsCoefficients) {
   // Give the last front point changes that qualify, and recompute the rule.
   FrontCandidate& c = evidence.candidates.back();
   const Errors better = shifted(-0.02, -0.02);
-  c.validation_changes = estimate_changes(better.paper, better.fitted, better.mass_ratios, Statistic::Mean, 1);
+  c.validation_changes = estimate_changes(better.paper, better.fitted, better.mass_ratios,
+                                         mass_ratio_groups(better.mass_ratios, false), Statistic::Mean, 1);
   c.training_changes = c.validation_changes;
   c.feasible = true;
   c.worse_objective.clear();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "floatarm/study/mass_ratio_groups.hpp"
+#include "floatarm/study/objective.hpp"
 #include "floatarm/study/statistics.hpp"
 
 namespace floatarm::study {
@@ -52,5 +53,11 @@ std::vector<ChangeEstimate> estimate_changes(const std::vector<double>& paper, c
                                              const std::vector<double>& mass_ratios,
                                              const std::vector<MassRatioGroup>& groups, Statistic statistic,
                                              std::uint64_t seed, unsigned resamples = kChangeResamples);
+
+// The same for two values of a grid objective on one grid (their point_errors,
+// point_mass_ratios, and the groups of `paper`'s by_mass_ratio).
+std::vector<ChangeEstimate> estimate_changes(const ObjectiveValue& paper, const ObjectiveValue& fitted,
+                                             Statistic statistic, std::uint64_t seed,
+                                             unsigned resamples = kChangeResamples);
 
 }  // namespace floatarm::study
