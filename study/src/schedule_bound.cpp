@@ -15,18 +15,16 @@
 #include "floatarm/core/spec_error.hpp"
 #include "floatarm/study/coefficients.hpp"
 #include "floatarm/study/grid_objective.hpp"
-#include "floatarm/study/mass_ratio_groups.hpp"
 #include "floatarm/study/optimizer.hpp"
 #include "floatarm/study/sweep_grid.hpp"
 #include "floatarm/study/sweep_runner.hpp"
+#include "schedule_bound_summary.hpp"
 
 namespace floatarm::study {
 namespace {
 
 using core::SpecError;
 
-constexpr int kMostUpdates = 200;
-constexpr std::size_t kMostCompared = 8;
 constexpr double kLastInstantPercent = 96.0;  // T_last of the paper, the even starts' end
 
 // A first movement's error with a failed or unfinished movement counted as the
@@ -180,8 +178,9 @@ ScenarioBound bound_one(const ScheduleBoundSpec& spec, const SweepGrid& grid, st
     compared_runs.push_back(run_first(scenario, heuristic_with(scenario, set.coefficients), cancel));
     ++runs;
   }
-  // The family fitted to this scenario alone, from the first compared set,
-  // with no more updates than the compared set that uses the most here.
+  // The family fitted to this scenario alone, searched from each compared set
+  // (so it is never worse than one of them), with no more updates than the
+  // compared set that uses the most here.
   std::optional<FirstMovement> family_run;
   if (spec.fit_family) {
     int most_updates = 1;
@@ -190,14 +189,16 @@ ScenarioBound bound_one(const ScheduleBoundSpec& spec, const SweepGrid& grid, st
     }
     FamilyProblem problem(scenario, cancel, most_updates);
     OptimizerBox box;
-    std::vector<double> start;
     for (const CoefficientInfo& info : kCoefficientTable) {
       box.lower.push_back(info.default_bounds.lower);
       box.upper.push_back(info.default_bounds.upper);
-      start.push_back(spec.compare.front().coefficients.*info.member);
     }
-    for (std::size_t i = 0; i < start.size(); ++i) start[i] = std::clamp(start[i], box.lower[i], box.upper[i]);
-    make_nlopt_optimizer(spec.algorithm, budget(spec.family_maxeval), optimizer)->minimize(box, start, {}, problem);
+    for (const NamedCoefficients& set : spec.compare) {
+      std::vector<double> start;
+      for (const CoefficientInfo& info : kCoefficientTable) start.push_back(set.coefficients.*info.member);
+      for (std::size_t i = 0; i < start.size(); ++i) start[i] = std::clamp(start[i], box.lower[i], box.upper[i]);
+      make_nlopt_optimizer(spec.algorithm, budget(spec.family_maxeval), optimizer)->minimize(box, start, {}, problem);
+    }
     runs += static_cast<std::uint64_t>(problem.evaluations);
     if (problem.best) {
       family_run = problem.best;
@@ -273,146 +274,7 @@ ScenarioBound bound_one(const ScheduleBoundSpec& spec, const SweepGrid& grid, st
   return out;
 }
 
-double mean(const std::vector<double>& values) {
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
-}
-
-std::vector<MassRatioBound> summarise(const ScheduleBoundSpec& spec, const std::vector<ScenarioBound>& scenarios) {
-  std::vector<const ScenarioBound*> ran, excluded;
-  std::vector<double> mass_ratios;
-  for (const ScenarioBound& s : scenarios) {
-    if (!s.error.empty() || s.compared.size() != spec.compare.size()) continue;
-    mass_ratios.push_back(s.mass_ratio);
-    // Only where every set's first movement ran to its end: a penalty (the
-    // target left the workspace) would swamp the means.
-    if (!std::all_of(s.compared.begin(), s.compared.end(), [](const ComparedAtScenario& c) { return c.completed; })) {
-      excluded.push_back(&s);
-      continue;
-    }
-    ran.push_back(&s);
-  }
-  const auto& random = spec.grid.axes.random;
-  const std::vector<MassRatioGroup> bands = mass_ratio_groups(mass_ratios, random && random->mass_ratios);
-  std::vector<std::vector<const ScenarioBound*>> groups(bands.size());
-  for (const ScenarioBound* s : ran) groups[group_of(bands, s->mass_ratio)].push_back(s);
-  std::vector<std::uint64_t> left_out(bands.size(), 0);
-  for (const ScenarioBound* s : excluded) {
-    const std::size_t g = group_of(bands, s->mass_ratio);
-    if (g < bands.size()) ++left_out[g];
-  }
-  std::vector<int> asked(spec.num_updates.begin(), spec.num_updates.end());
-  std::sort(asked.begin(), asked.end());
-  asked.erase(std::unique(asked.begin(), asked.end()), asked.end());
-  std::vector<MassRatioBound> out;
-  for (std::size_t g = 0; g < bands.size(); ++g) {
-    const std::vector<const ScenarioBound*>& group = groups[g];
-    MassRatioBound m;
-    m.mass_ratio = bands[g].mass_ratio;
-    m.mass_ratio_low = bands[g].low;
-    m.mass_ratio_high = bands[g].high;
-    m.scenarios = group.size();
-    m.excluded_scenarios = left_out[g];
-    m.num_updates = asked;
-    for (int n : asked) {
-      std::vector<double> errors;
-      for (const ScenarioBound* s : group) {
-        for (const InstantsBest& b : s->best) {
-          if (b.num_updates == n) errors.push_back(b.error_m);
-        }
-      }
-      m.mean_best_error_m.push_back(mean(errors));
-    }
-    std::vector<double> none;
-    for (const ScenarioBound* s : group) none.push_back(s->no_update_error_m);
-    m.mean_no_update_error_m = mean(none);
-    for (std::size_t c = 0; c < spec.compare.size(); ++c) {
-      ComparedSummary summary;
-      summary.name = spec.compare[c].name;
-      std::vector<double> errors, updates, regrets, relative;
-      for (const ScenarioBound* s : group) {
-        const ComparedAtScenario& at = s->compared[c];
-        errors.push_back(at.error_m);
-        updates.push_back(at.num_updates);
-        regrets.push_back(at.regret_m);
-        relative.push_back(at.error_m > 0.0 ? at.regret_m / at.error_m : 0.0);
-        summary.max_regret_m = std::max(summary.max_regret_m, at.regret_m);
-      }
-      summary.mean_error_m = mean(errors);
-      summary.mean_num_updates = mean(updates);
-      summary.mean_regret_m = mean(regrets);
-      summary.mean_relative_regret = mean(relative);
-      m.compared.push_back(summary);
-    }
-    if (spec.fit_family) {
-      std::vector<double> errors, updates, gaps;
-      for (const ScenarioBound* s : group) {
-        if (!s->family) continue;
-        errors.push_back(s->family->error_m);
-        updates.push_back(s->family->num_updates);
-        gaps.push_back(s->family->error_m - s->family->best_error_m);
-      }
-      if (!errors.empty()) {
-        m.mean_family_error_m = mean(errors);
-        m.mean_family_num_updates = mean(updates);
-        m.mean_family_shape_gap_m = mean(gaps);
-      }
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
-}
-
 }  // namespace
-
-std::uint64_t schedule_bound_cost(const ScheduleBoundSpec& spec) {
-  const std::uint64_t scenarios = point_count(spec.grid);
-  if (spec.num_updates.empty()) throw SpecError("num_updates", "must list at least one number of updates");
-  for (std::size_t i = 0; i < spec.num_updates.size(); ++i) {
-    const int n = spec.num_updates[i];
-    if (n < 1 || n > kMostUpdates) {
-      throw SpecError("num_updates[" + std::to_string(i) + "]",
-                      "must be in [1, " + std::to_string(kMostUpdates) + "] (got " + std::to_string(n) + ")");
-    }
-  }
-  if (spec.compare.empty() || spec.compare.size() > kMostCompared) {
-    throw SpecError("compare", "must hold 1 to " + std::to_string(kMostCompared) + " coefficient sets");
-  }
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < spec.compare.size(); ++i) {
-    const std::string path = "compare[" + std::to_string(i) + "]";
-    if (spec.compare[i].name.empty()) throw SpecError(path + ".name", "must not be empty");
-    if (!names.insert(spec.compare[i].name).second) {
-      throw SpecError(path + ".name", "\"" + spec.compare[i].name + "\" is used twice");
-    }
-    core::validate(spec.compare[i].coefficients, path + ".coefficients");
-  }
-  if (min_dimension(spec.algorithm) > 1 || runs_local(spec.algorithm)) {
-    throw SpecError("algorithm", std::string(to_string(spec.algorithm)) +
-                                     " cannot search one instant; choose SBPLX, COBYLA, NELDERMEAD or a "
-                                     "global one without a local search");
-  }
-  if (spec.maxeval < 1 || spec.maxeval > 100000) throw SpecError("maxeval", "must be in [1, 100000]");
-  if (spec.family_maxeval < 1 || spec.family_maxeval > 100000) {
-    throw SpecError("family_maxeval", "must be in [1, 100000]");
-  }
-  // Per scenario: no update, each set, the family fit, and at most
-  // (asked + sets + 1) counts of instants, each searched from at most sets + 2 starts.
-  const std::uint64_t sets = spec.compare.size();
-  const std::uint64_t counts = spec.num_updates.size() + sets + (spec.fit_family ? 1 : 0);
-  const std::uint64_t starts = 1 + sets + (spec.fit_family ? 1 : 0);
-  const std::uint64_t per_scenario = 1 + sets + (spec.fit_family ? static_cast<std::uint64_t>(spec.family_maxeval) : 0) +
-                                     counts * starts * static_cast<std::uint64_t>(spec.maxeval);
-  const std::uint64_t total = scenarios > UINT64_MAX / per_scenario ? UINT64_MAX : scenarios * per_scenario;
-  if (total > spec.max_runs) {
-    throw SpecError("grid", std::to_string(scenarios) + " scenarios take up to " + std::to_string(total) +
-                                " runs, past the limit of " + std::to_string(spec.max_runs) +
-                                " (max_runs); use fewer points, counts or evaluations",
-                    SpecError::Kind::OverLimit);
-  }
-  return total;
-}
 
 ScheduleBoundResult schedule_bound(const ScheduleBoundSpec& spec, const ScheduleBoundOptions& options) {
   schedule_bound_cost(spec);
@@ -476,7 +338,7 @@ ScheduleBoundResult schedule_bound(const ScheduleBoundSpec& spec, const Schedule
     // Only whole scenarios count; a cancelled one is cut short.
     result.scenarios.clear();
   }
-  result.by_mass_ratio = summarise(spec, result.scenarios);
+  result.by_mass_ratio = detail::summarise(spec, result.scenarios);
   result.runs = runs.load();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -114,9 +114,11 @@ TEST(ScheduleBound, BestsRegretsAndTheFamilyHoldTheirInvariantsAndReproduce) {
       EXPECT_TRUE(listed->searched_from_compared);
       EXPECT_LE(listed->error_m, at.error_m);
     }
-    // The family fitted here starts from the paper's coefficients: never worse.
+    // The family fitted here starts from each compared set: never worse than any
+    // of them that keeps to the update limit (here both do: the limit is their most).
     ASSERT_TRUE(s.family);
     EXPECT_LE(s.family->error_m, s.compared[0].error_m);
+    EXPECT_LE(s.family->error_m, s.compared[1].error_m);
     core::HeuristicUpdates fitted;
     fitted.coefficients = s.family->coefficients;
     EXPECT_EQ(first_movement(scenario, fitted).movements.front().error_m, s.family->error_m);

@@ -46,7 +46,7 @@ struct ScheduleBoundSpec {
   bool fit_family = true;
   Algorithm algorithm = Algorithm::Sbplx;  // local, derivative-free, any n >= 1
   int maxeval = 80;                        // per search (one n, one start) of one scenario
-  int family_maxeval = 120;                // per scenario, the nine coefficients
+  int family_maxeval = 120;                // per scenario and compared set (a start each), the nine coefficients
   std::uint64_t max_runs = 2000000;        // scenario runs in all; refused past it
 };
 
