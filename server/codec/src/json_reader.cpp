@@ -123,6 +123,14 @@ bool ObjectReader::read_string(std::string_view key, std::string& out) {
   return value != nullptr;
 }
 
+bool ObjectReader::read_bool(std::string_view key, bool& out) {
+  const Json* value = get(key);
+  if (value == nullptr) return false;
+  if (!value->is_boolean()) throw core::SpecError(path_of(key), "must be true or false");
+  out = value->get<bool>();
+  return true;
+}
+
 bool ObjectReader::read_vec3(std::string_view key, core::Vec3& out) {
   const Json* value = get(key);
   if (value != nullptr) out = codec::read_vec3(*value, path_of(key));

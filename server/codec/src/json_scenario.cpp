@@ -13,14 +13,6 @@ namespace {
 
 using core::SpecError;
 
-bool read_bool(ObjectReader& reader, std::string_view key, bool& out) {
-  const Json* value = reader.get(key);
-  if (value == nullptr) return false;
-  if (!value->is_boolean()) throw SpecError(reader.path_of(key), "must be true or false");
-  out = value->get<bool>();
-  return true;
-}
-
 // A limit: a positive number, or null / absent for none (infinity inside).
 void read_limit(ObjectReader& reader, std::string_view key, double& out) {
   const Json* value = reader.get(key);
@@ -84,7 +76,7 @@ void read_ik(const Json& value, core::IkOptions& ik) {
                                            {"closed_form", core::IkMethod::ClosedFormTwoLink},
                                            {"damped_least_squares", core::IkMethod::DampedLeastSquares}});
   }
-  read_bool(in, "enforce_joint_limits", ik.enforce_joint_limits);
+  in.read_bool("enforce_joint_limits", ik.enforce_joint_limits);
   in.read_number("position_tolerance_m", ik.position_tolerance_m);
   in.read_integer("max_iterations", ik.max_iterations);
   in.read_number("initial_damping", ik.initial_damping);
@@ -169,7 +161,7 @@ core::ScenarioSpec scenario_from_json(const Json& value) {
   }
   if (const Json* record = in.get("record")) {
     ObjectReader r(*record, "record");
-    read_bool(r, "trajectory", spec.record.trajectory);
+    r.read_bool("trajectory", spec.record.trajectory);
     r.read_number("sample_period_s", spec.record.sample_period_s);
     r.finish();
   }

@@ -13,14 +13,6 @@ namespace {
 
 constexpr int kMostEvaluations = 100000;  // per search, as schedule_bound_cost checks
 
-bool read_flag(ObjectReader& reader, std::string_view key, bool& out) {
-  const Json* value = reader.get(key);
-  if (value == nullptr) return false;
-  if (!value->is_boolean()) throw core::SpecError(reader.path_of(key), "must be true or false");
-  out = value->get<bool>();
-  return true;
-}
-
 std::vector<study::NamedCoefficients> compare_from_json(const Json& value, const std::string& path) {
   const Json& list = read_array(value, path);
   std::vector<study::NamedCoefficients> out;
@@ -55,7 +47,7 @@ ScheduleBoundDocument schedule_bound_document_from_json(const Json& document) {
   spec.grid = sweep_from_json(reader.require("grid"), "grid");
   if (const Json* n = reader.get("num_updates")) spec.num_updates = counts_from_json(*n, "num_updates");
   if (const Json* c = reader.get("compare")) spec.compare = compare_from_json(*c, "compare");
-  read_flag(reader, "fit_family", spec.fit_family);
+  reader.read_bool("fit_family", spec.fit_family);
   if (const Json* a = reader.get("algorithm")) spec.algorithm = algorithm_from_json(*a, "algorithm");
   if (const Json* m = reader.get("maxeval")) {
     spec.maxeval = static_cast<int>(read_unsigned(*m, "maxeval", kMostEvaluations));

@@ -72,10 +72,7 @@ study::RandomRange random_range_from_json(const Json& value, const std::string& 
   ObjectReader reader(value, path);
   range.from = read_number(reader.require("from"), reader.path_of("from"));
   range.to = read_number(reader.require("to"), reader.path_of("to"));
-  if (const Json* log = reader.get("log")) {
-    if (!log->is_boolean()) throw core::SpecError(reader.path_of("log"), "must be true or false");
-    range.log = log->get<bool>();
-  }
+  reader.read_bool("log", range.log);
   reader.finish();
   return range;
 }
@@ -291,10 +288,7 @@ study::Values values_from_json(const Json& value, const std::string& path) {
     range.from = read_number(reader.require("from"), reader.path_of("from"));
     range.to = read_number(reader.require("to"), reader.path_of("to"));
     range.count = read_unsigned(reader.require("count"), reader.path_of("count"));
-    if (const Json* log = reader.get("log")) {
-      if (!log->is_boolean()) throw core::SpecError(reader.path_of("log"), "must be true or false");
-      range.log = log->get<bool>();
-    }
+    reader.read_bool("log", range.log);
     reader.finish();
     study::value_count(range, path);
     return range;

@@ -63,6 +63,8 @@ class ObjectReader {
   bool read_number(std::string_view key, double& out);
   bool read_integer(std::string_view key, int& out);
   bool read_string(std::string_view key, std::string& out);
+  // true or false; anything else is "must be true or false".
+  bool read_bool(std::string_view key, bool& out);
   bool read_vec3(std::string_view key, core::Vec3& out);
   bool read_vector(std::string_view key, core::VecX& out);
 
